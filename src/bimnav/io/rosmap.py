@@ -1,0 +1,101 @@
+"""ROS map_server maps (YAML + PGM/PNG), read the way Nav2's map_server reads them.
+
+Occupancy of a pixel with value ``v`` (0..255, first channel; alpha ignored):
+``p = (255 - v) / 255`` (or ``v / 255`` with ``negate: 1``); ``p > occupied_thresh`` is
+occupied, ``p < free_thresh`` free, anything else unknown. In ``raw`` mode the value is the
+occupancy in percent (0 free, 100 occupied, other values unknown). Unknown cells are not
+walkable. ``origin`` is ``[x, y, yaw]`` of the lower-left pixel; a non-zero yaw is refused
+(Nav2 itself ignores it in most planners).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import yaml
+from PIL import Image, UnidentifiedImageError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from ..errors import InputError, ResourceLimitError, UnsupportedFormatError
+from ..floorplan.rasterize import MAX_CELLS
+from ..grid import NO_OBJECT, Grid
+from ..scene import Scene, SceneObject
+
+Image.MAX_IMAGE_PIXELS = MAX_CELLS  # refuse decompression bombs before decoding
+
+
+class MapYaml(BaseModel):
+    model_config = ConfigDict(extra="allow")
+
+    image: str = Field(min_length=1)
+    resolution: float = Field(gt=0, le=1000, allow_inf_nan=False)
+    origin: list[float] = Field(min_length=2, max_length=3)
+    negate: int = Field(0, ge=0, le=1)
+    occupied_thresh: float = Field(0.65, ge=0, le=1)
+    free_thresh: float = Field(0.25, ge=0, le=1)
+    mode: Literal["trinary", "scale", "raw"] = "trinary"
+
+
+def occupancy_classes(pixels: np.ndarray, meta: MapYaml) -> tuple[np.ndarray, np.ndarray]:
+    """(free, occupied) bool masks from map pixel values, as Nav2's map_server classifies them."""
+    v = pixels.astype(np.float64)
+    if meta.mode == "raw":
+        return v == 0, v == 100
+    p = v / 255.0 if meta.negate else (255.0 - v) / 255.0
+    return p < meta.free_thresh, p > meta.occupied_thresh
+
+
+def _gray(im: Image.Image) -> np.ndarray:
+    """Pixel values 0..255; colour images use the mean of R, G, B as map_server does."""
+    if im.mode in ("1", "L", "LA", "I", "I;16", "F"):
+        return np.asarray(im.convert("L"))
+    return np.asarray(im.convert("RGB"), dtype=np.float64).mean(axis=2).round().astype(np.uint8)
+
+
+def load_rosmap(path: str | Path, **_: Any) -> Scene:
+    """Read a map_server YAML and its image into a pre-rasterised scene.
+
+    All occupied pixels form one object of family ``"Occupied (map)"`` so that repulsive fields
+    and clearance reports still have something to name.
+    """
+    p = Path(path)
+    try:
+        data = yaml.safe_load(p.read_text(encoding="utf-8"))
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise InputError(f"{p.name} is not a readable YAML file: {str(exc).splitlines()[0]}") from None
+    if not isinstance(data, dict):
+        raise InputError(f"{p.name} is not a ROS map YAML (expected keys image, resolution, origin)")
+    try:
+        meta = MapYaml.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        where = ".".join(str(x) for x in err["loc"])
+        raise InputError(f"{p.name}: map field {where}: {err['msg']}",
+                         "see the map_server YAML format (image, resolution, origin, ...)") from None
+    if not all(math.isfinite(v) for v in meta.origin):
+        raise InputError(f"{p.name}: origin must be finite numbers")
+    if len(meta.origin) == 3 and abs(meta.origin[2]) > 1e-9:
+        raise UnsupportedFormatError(f"{p.name}: a rotated map origin (yaw {meta.origin[2]}) is not supported",
+                                     "re-export the map with yaw 0")
+    image_path = (p.parent / meta.image) if not Path(meta.image).is_absolute() else Path(meta.image)
+    if not image_path.exists():
+        raise InputError(f"{p.name} points at a missing image {meta.image!r}", f"expected it at {image_path}")
+    try:
+        with Image.open(image_path) as im:
+            pixels = _gray(im)
+    except Image.DecompressionBombError:
+        raise ResourceLimitError(f"{meta.image} is too large to plan on") from None
+    except (UnidentifiedImageError, OSError, SyntaxError) as exc:
+        raise InputError(f"cannot read map image {meta.image!r}: {exc}") from None
+    free, occupied = occupancy_classes(pixels, meta)
+    obstacle = SceneObject(id=0, family="Occupied (map)", role="obstacle", name="map obstacles",
+                           description=f"occupied cells of {p.name}")
+    labels = np.where(occupied, 0, NO_OBJECT).astype(np.int32)
+    grid = Grid(resolution=meta.resolution, origin=(meta.origin[0], meta.origin[1]), walkable=free,
+                labels=labels, objects=[obstacle],
+                metadata={"source": str(p), "unknown_cells": int((~free & ~occupied).sum())})
+    return Scene(objects=[obstacle], source=str(p), format="rosmap", raster=grid,
+                 metadata={"map": meta.model_dump()})

@@ -1,0 +1,157 @@
+"""Matplotlib figures: floor plan with objects coloured by danger or class, fields, paths."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+
+from ..grid import Grid  # noqa: E402
+from .files import atomic_path  # noqa: E402
+
+PATH_COLOURS = ("#1f77b4", "#2ca02c", "#9467bd", "#d62728", "#ff7f0e", "#17becf")
+DANGER_CMAP = plt.get_cmap("YlOrRd")
+
+
+def _base(ax, grid: Grid) -> None:
+    """Floor (white), outside/unknown (dark grey)."""
+    img = np.where(grid.walkable | (grid.labels >= 0), 1.0, 0.0)
+    ax.imshow(img, cmap=ListedColormap(["#3a3a3a", "#ffffff"]), extent=grid.extent, interpolation="nearest",
+              vmin=0, vmax=1)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal")
+
+
+def draw_objects_by_danger(ax, grid: Grid, coefficients: Mapping[int, float]) -> None:
+    """Occupied cells coloured by their object's danger coefficient (yellow low .. red high)."""
+    _base(ax, grid)
+    lut = np.full(len(grid.objects) + 1, np.nan)
+    for obj_id, c in coefficients.items():
+        if obj_id < len(grid.objects):
+            lut[obj_id] = c
+    occupied = (grid.labels >= 0) & ~grid.walkable
+    values = np.where(occupied, lut[np.clip(grid.labels, 0, len(grid.objects))], np.nan)
+    ax.imshow(np.ma.masked_invalid(values), cmap=DANGER_CMAP, vmin=0, vmax=1, extent=grid.extent,
+              interpolation="nearest")
+
+
+def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int = 10):
+    """A legend of the most dangerous families, keeping any legend the axes already has."""
+    if ax.get_legend() is not None:
+        ax.add_artist(ax.get_legend())
+    fams: dict[str, float] = {}
+    for obj_id, c in coefficients.items():
+        if obj_id < len(grid.objects):
+            fam = grid.objects[obj_id].family
+            fams[fam] = max(c, fams.get(fam, 0.0))
+    top = sorted(fams.items(), key=lambda kv: -kv[1])[:most]
+    handles = [Patch(color=DANGER_CMAP(c), label=f"{_short(f)} ({c:.2f})") for f, c in top]
+    if handles:
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
+                  title="danger", title_fontsize=8, frameon=False)
+
+
+def draw_objects_by_class(ax, grid: Grid) -> None:
+    """Occupied cells coloured by IFC class (or family where there is none), with a legend."""
+    _base(ax, grid)
+    names = [o.ifc_class or o.family for o in grid.objects]
+    classes = sorted({names[i] for i in np.unique(grid.labels[grid.labels >= 0]).tolist()})
+    palette = plt.get_cmap("tab20")
+    index = {c: k for k, c in enumerate(classes)}
+    lut = np.array([index.get(n, -1) for n in names] + [-1], dtype=float)
+    values = np.where(grid.labels >= 0, lut[np.clip(grid.labels, 0, len(grid.objects))], np.nan)
+    values[values < 0] = np.nan
+    door = np.zeros(grid.shape, bool)
+    for i in grid.metadata.get("open_door_ids", []):
+        door |= grid.labels == i
+    ax.imshow(np.ma.masked_invalid(np.where(door, np.nan, values)), cmap=ListedColormap(
+        [palette(k % 20) for k in range(max(1, len(classes)))]), vmin=-0.5, vmax=max(1, len(classes)) - 0.5,
+        extent=grid.extent, interpolation="nearest")
+    handles = [Patch(color=palette(index[c] % 20), label=c) for c in classes]
+    if door.any():
+        ax.imshow(np.ma.masked_where(~door, door.astype(float)), cmap=ListedColormap(["#7fd37f"]),
+                  extent=grid.extent, interpolation="nearest", alpha=0.8)
+        handles.append(Patch(color="#7fd37f", label="open door (passable)"))
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
+
+
+def draw_field(ax, grid: Grid, field: np.ndarray, title: str | None = None, vmax: float | None = None):
+    """A potential field over the floor (turbo colour map, blue low .. red high)."""
+    shown = np.ma.masked_where(~(grid.walkable | (grid.labels >= 0)), field)
+    im = ax.imshow(shown, cmap="turbo", extent=grid.extent, interpolation="nearest", vmin=0,
+                   vmax=vmax if vmax is not None else float(np.nanmax(field)) or 1.0)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    if title:
+        ax.set_title(title, fontsize=9)
+    return im
+
+
+def draw_path(ax, waypoints: np.ndarray, label: str, colour: str) -> None:
+    ax.plot(waypoints[:, 0], waypoints[:, 1], "-", color=colour, lw=1.8, label=label)
+    ax.plot(*waypoints[0], "o", color="black", ms=5)
+    ax.plot(*waypoints[-1], "*", color="black", ms=9)
+
+
+def _short(text: str, n: int = 34) -> str:
+    return text if len(text) <= n else text[: n - 1] + "…"
+
+
+def save(fig, path: str | Path) -> Path:
+    """Save a figure atomically and close it."""
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=130, bbox_inches="tight", format="png")
+    plt.close(fig)
+    return Path(path)
+
+
+def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficients: Mapping[int, float],
+                field: np.ndarray | None = None, title: str = "") -> plt.Figure:
+    """The floor plan with objects coloured by danger, the potential field (if given) and paths."""
+    ncols = 2 if field is not None else 1
+    rows, cols = grid.shape
+    width = min(16.0, 4.5 * ncols * max(1.0, cols / max(rows, 1)) + 2.5)
+    fig, axes = plt.subplots(1, ncols, figsize=(width, 5.0), squeeze=False)
+    ax = axes[0][0]
+    draw_objects_by_danger(ax, grid, coefficients)
+    for k, (label, wp) in enumerate(paths):
+        draw_path(ax, wp, label, PATH_COLOURS[k % len(PATH_COLOURS)])
+    if paths:
+        ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.01), fontsize=7, ncol=min(4, len(paths)), frameon=False)
+    danger_legend(ax, grid, coefficients)
+    ax.set_title(title, fontsize=9, loc="right")
+    if field is not None:
+        im = draw_field(axes[0][1], grid, field, "potential field")
+        fig.colorbar(im, ax=axes[0][1], shrink=0.8)
+        for _, wp in paths:
+            axes[0][1].plot(wp[:, 0], wp[:, 1], "-", color="white", lw=1.2)
+    fig.tight_layout()
+    return fig
+
+
+def field_figure(grid: Grid, field: np.ndarray, title: str, vmax: float | None = None) -> plt.Figure:
+    rows, cols = grid.shape
+    fig, ax = plt.subplots(figsize=(min(12.0, 5.0 * max(1.0, cols / max(rows, 1)) + 1.5), 5.0))
+    im = draw_field(ax, grid, field, title, vmax)
+    fig.colorbar(im, ax=ax, shrink=0.8, label="potential")
+    fig.tight_layout()
+    return fig
+
+
+def floorplan_figure(grid: Grid, title: str = "") -> plt.Figure:
+    """The grid with objects coloured by IFC class and a legend (``floorplan.png``)."""
+    rows, cols = grid.shape
+    fig, ax = plt.subplots(figsize=(min(14.0, 6.0 * max(1.0, cols / max(rows, 1)) + 3.0), 6.0))
+    draw_objects_by_class(ax, grid)
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    return fig

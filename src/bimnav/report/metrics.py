@@ -1,0 +1,90 @@
+"""Path metrics: length, ADO, clearance, closest approach to each object."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..grid import Grid
+
+
+def path_length_cells(path: np.ndarray) -> float:
+    """Sum of step lengths (1 or sqrt 2) along a (N, 2) cell path.
+
+    Examples
+    --------
+    >>> round(path_length_cells(np.array([[0, 0], [1, 1], [1, 2]])), 4)
+    2.4142
+    """
+    if len(path) < 2:
+        return 0.0
+    return float(np.hypot(*np.diff(path.astype(np.float64), axis=0).T).sum())
+
+
+def average_distance_to_obstacle(path: np.ndarray, clearance: np.ndarray) -> float:
+    """ADO as the paper defines it: the mean over path cells of the distance (m) to the nearest
+    non-walkable cell. ``clearance`` is :func:`bimnav.floorplan.clearance_map` of the *real*
+    (not inflated) walkable mask.
+
+    Examples
+    --------
+    >>> c = np.array([[1.0, 2.0, 3.0]])
+    >>> average_distance_to_obstacle(np.array([[0, 0], [0, 2]]), c)
+    2.0
+    """
+    if len(path) == 0:
+        return float("nan")
+    return float(clearance[path[:, 0], path[:, 1]].mean())
+
+
+def closest_approaches(grid: Grid, path: np.ndarray, object_ids: list[int], dangers: dict[int, float],
+                       within_m: float = 10.0) -> list[dict[str, Any]]:
+    """For each object, the closest the path comes to it (metres between cell centres).
+
+    Objects farther than ``within_m`` from every path cell are left out. Sorted by danger,
+    most dangerous first, then by distance.
+    """
+    if len(path) == 0 or not object_ids:
+        return []
+    wanted = np.zeros(len(grid.objects) + 1, dtype=bool)
+    wanted[[i for i in object_ids if 0 <= i < len(grid.objects)]] = True
+    cells = np.argwhere((grid.labels >= 0) & wanted[np.clip(grid.labels, 0, len(grid.objects))])
+    if len(cells) == 0:
+        return []
+    tree = cKDTree(path)
+    dist, idx = tree.query(cells, distance_upper_bound=within_m / grid.resolution)
+    labels = grid.labels[cells[:, 0], cells[:, 1]]
+    found = np.isfinite(dist)
+    out = []
+    for obj_id in np.unique(labels[found]):
+        sel = np.flatnonzero(found & (labels == obj_id))
+        best = sel[np.argmin(dist[sel])]
+        obj = grid.objects[int(obj_id)]
+        x, y = grid.cell_to_world(path[idx[best]])
+        out.append({
+            "id": int(obj_id),
+            "family": obj.family,
+            "name": obj.name,
+            "ifc_class": obj.ifc_class,
+            "danger": round(float(dangers.get(int(obj_id), 0.0)), 4),
+            "closest_m": round(float(dist[best]) * grid.resolution, 4),
+            "at": [round(float(x), 4), round(float(y), 4)],
+        })
+    out.sort(key=lambda r: (-r["danger"], r["closest_m"]))
+    return out
+
+
+def path_metrics(grid: Grid, path: np.ndarray, clearance: np.ndarray) -> dict[str, float]:
+    """Length (m), ADO (m) and minimum clearance (m) of a cell path."""
+    if len(path) == 0:
+        return {"path_length_m": math.nan, "ado_m": math.nan, "min_clearance_m": math.nan, "cells": 0}
+    along = clearance[path[:, 0], path[:, 1]]
+    return {
+        "path_length_m": path_length_cells(path) * grid.resolution,
+        "ado_m": float(along.mean()),
+        "min_clearance_m": float(along.min()),
+        "cells": int(len(path)),
+    }

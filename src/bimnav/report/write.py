@@ -1,0 +1,98 @@
+"""The files a planning run leaves: report.json, path.json, plan.png, explanation.md, field figures."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import __version__
+from ..grid import Grid
+from .explain import explain
+from .figures import field_figure, plan_figure, save
+from .files import ensure_dir, write_json, write_text
+
+TIME_KEYS = ("time_s", "search_time_s")
+
+
+def _summary(plan, reproducible: bool) -> dict[str, Any]:
+    s = plan.summary()
+    if reproducible:
+        for k in TIME_KEYS:
+            if k in s:
+                s[k] = 0.0
+    return s
+
+
+def build_report(grid: Grid, plans: Sequence[Any], chosen: Any, families: Sequence[Mapping[str, Any]],
+                 mission: Mapping[str, Any], reproducible: bool = False) -> dict[str, Any]:
+    """The ``report.json`` document: the chosen plan's numbers at top level, every plan in ``results``."""
+    results = [_summary(p, reproducible) for p in plans]
+    top = next(r for r, p in zip(results, plans) if p is chosen)
+    report: dict[str, Any] = {
+        "bimnav_version": __version__,
+        "model": mission.get("model"),
+        "storey": grid.storey,
+        "mission": {k: mission[k] for k in ("start", "goal", "robot_radius_m") if k in mission},
+        "grid": {"resolution_m": grid.resolution, "origin": list(grid.origin), "shape": list(grid.shape)},
+    }
+    for key in ("planner", "path_length_m", "ado_m", "min_clearance_m", "expansions", "time_s", "bound", "cost",
+                "cells", "closest_approach", "params"):
+        report[key] = top.get(key)
+    report["results"] = results
+    report["families"] = [dict(f) for f in families]
+    return report
+
+
+def path_document(grid: Grid, plan) -> dict[str, Any]:
+    """``path.json``: waypoints in world metres (map frame) and the cells they come from."""
+    return {
+        "frame_id": "map",
+        "planner": plan.planner,
+        "storey": grid.storey,
+        "resolution_m": grid.resolution,
+        "origin": list(grid.origin),
+        "length_m": round(float(plan.metrics["path_length_m"]), 6),
+        "waypoints": np.round(plan.waypoints, 4).tolist(),
+        "cells": plan.path.astype(int).tolist(),
+    }
+
+
+def write_outputs(out_dir: str | Path, grid: Grid, plans: Sequence[Any], chosen: Any,
+                  families: Sequence[Mapping[str, Any]], mission: Mapping[str, Any], *,
+                  reproducible: bool = False, field_figures: bool = False) -> dict[str, Path]:
+    """Write the run's files into ``out_dir`` (atomically, one by one) and return their paths."""
+    out = ensure_dir(out_dir)
+    files: dict[str, Path] = {}
+    report = build_report(grid, plans, chosen, families, mission, reproducible)
+    baseline = next((r for r in report["results"] if r["planner"] == "astar"), None)
+    files["report"] = write_json(out / "report.json", report)
+    files["path"] = write_json(out / "path.json", path_document(grid, chosen))
+    fields = chosen.fields or next((p.fields for p in plans if p.fields is not None), None)
+    coefficients = chosen.coefficients
+    field = fields.repulsive_smoothed if fields is not None else None
+    title = f"{mission.get('model', '')} {('— ' + grid.storey) if grid.storey else ''}".strip()
+    fig = plan_figure(grid, [(p.params.get("label", p.planner), p.waypoints) for p in plans], coefficients,
+                      field=field, title=title)
+    files["plan"] = save(fig, out / "plan.png")
+    files["explanation"] = write_text(out / "explanation.md",
+                                      explain(next(r for r in report["results"] if r["planner"] == chosen.planner),
+                                              baseline, families, {**mission, "storey": grid.storey}))
+    if field_figures and fields is not None:
+        raw = next((p.fields for p in plans if p.fields is not None and p.fields.params.smoothing_sigma_m == 0), None)
+        smooth = next((p.fields for p in plans if p.fields is not None and p.fields.params.smoothing_sigma_m > 0), None)
+        vmax = float(max(f.repulsive.max() for f in (raw, smooth) if f is not None)) or 1.0
+        if raw is not None:
+            files["field_raw"] = save(field_figure(grid, raw.repulsive, "repulsive potential before smoothing", vmax),
+                                      out / "field_before_smoothing.png")
+        if smooth is not None:
+            files["field_smooth"] = save(field_figure(grid, smooth.repulsive_smoothed,
+                                                      f"after Gaussian smoothing (sigma {smooth.params.smoothing_sigma_m} m)", vmax),
+                                         out / "field_after_smoothing.png")
+        for p in plans:
+            f = plan_figure(grid, [(p.params.get("label", p.planner), p.waypoints)], p.coefficients,
+                            title=p.params.get("label", p.planner))
+            files[f"path_{p.planner}"] = save(f, out / f"path_{p.planner}.png")
+    return files

@@ -1,0 +1,192 @@
+"""What every loader produces: a :class:`Scene` of :class:`SceneObject` with identity and geometry.
+
+Geometry is always in world metres, x right, y up, z up. An object carries either
+
+* a 2-D ``footprint`` (a shapely geometry) extruded over ``z_range`` (a prism) — what the JSON
+  scene format and simple generators give — or
+* a triangle ``mesh`` (vertices ``(N, 3)`` float64, faces ``(M, 3)`` int64) — what IFC and mesh
+  files give; the floor plan projects the part of it inside the robot's height band.
+
+The ``role`` says what the floor plan does with an object:
+
+``obstacle``   blocks the robot where it lies inside the height band
+``door``       passable unless its state is ``closed`` (then an obstacle)
+``window``     never a passage, never an obstacle by itself (the wall around it is)
+``stair``      an obstacle for a ground robot (stairs, ramps), marked as such
+``space``      walkable floor area (IfcSpace, JSON ``floor`` polygons)
+``slab``       floor area used where a storey has no spaces
+``ignore``     kept for identity (and the danger table) but never rasterised
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+Role = Literal["obstacle", "door", "window", "stair", "space", "slab", "ignore"]
+ROLES: tuple[str, ...] = ("obstacle", "door", "window", "stair", "space", "slab", "ignore")
+
+
+@dataclass
+class Mesh:
+    """A triangle mesh in world metres."""
+
+    vertices: np.ndarray  # (N, 3) float64
+    faces: np.ndarray  # (M, 3) int64
+
+    @property
+    def z_range(self) -> tuple[float, float]:
+        z = self.vertices[:, 2]
+        return float(z.min()), float(z.max())
+
+    @property
+    def bounds_2d(self) -> tuple[float, float, float, float]:
+        v = self.vertices
+        return float(v[:, 0].min()), float(v[:, 1].min()), float(v[:, 0].max()), float(v[:, 1].max())
+
+
+@dataclass
+class SceneObject:
+    """One building element or object, with its identity and its geometry.
+
+    ``id`` is the object's index in :attr:`Scene.objects`; it is the value written into
+    :attr:`bimnav.grid.Grid.labels` for the cells the object occupies.
+    """
+
+    id: int
+    family: str
+    role: Role = "obstacle"
+    name: str = ""
+    description: str = ""
+    ifc_class: str | None = None
+    global_id: str | None = None
+    type_name: str | None = None
+    storey: str | None = None
+    properties: dict[str, Any] = field(default_factory=dict)
+    footprint: Any = None  # shapely geometry (Polygon / MultiPolygon), world metres
+    z_range: tuple[float, float] | None = None  # world z of a prism footprint; None = all heights
+    mesh: Mesh | None = None
+    danger: float | None = None  # a danger coefficient given by the model itself (e.g. JSON scene)
+    state: str | None = None  # doors: "open" / "closed"; None = the default (open)
+    tags: tuple[str, ...] = ()  # free-form markers, e.g. ("stair",)
+
+    @property
+    def family_key(self) -> str:
+        """The key objects are grouped by for danger assessment."""
+        return self.family
+
+    def summary(self) -> dict[str, Any]:
+        """A JSON-ready identity record (no geometry)."""
+        return {
+            "id": self.id,
+            "family": self.family,
+            "role": self.role,
+            "name": self.name,
+            "description": self.description,
+            "ifc_class": self.ifc_class,
+            "global_id": self.global_id,
+            "type_name": self.type_name,
+            "storey": self.storey,
+            "state": self.state,
+            "danger": self.danger,
+        }
+
+
+@dataclass
+class Storey:
+    """A building storey. ``elevation_m`` is the floor height in world metres (None if unknown)."""
+
+    name: str
+    elevation_m: float | None = None
+    global_id: str | None = None
+
+
+@dataclass
+class Family:
+    """Objects grouped by family key: what a danger assessor reads."""
+
+    key: str
+    ifc_class: str | None
+    count: int
+    names: list[str]
+    descriptions: list[str]
+    properties: dict[str, Any]
+    storeys: list[str]
+    object_ids: list[int]
+    given_danger: float | None = None
+
+    def as_prompt_record(self, max_items: int = 5) -> dict[str, Any]:
+        """The family as plain JSON data for a prompt (untrusted text, quoted by json.dumps)."""
+        return {
+            "family": self.key,
+            "ifc_class": self.ifc_class,
+            "count": self.count,
+            "names": self.names[:max_items],
+            "descriptions": self.descriptions[:max_items],
+            "properties": dict(list(self.properties.items())[:20]),
+        }
+
+
+@dataclass
+class Scene:
+    """A loaded model: objects, storeys and where it came from.
+
+    ``raster`` is set only by loaders whose input is already a grid (ROS maps); the floor plan
+    then uses it as is.
+    """
+
+    objects: list[SceneObject]
+    storeys: list[Storey] = field(default_factory=list)
+    source: str | None = None
+    format: str = "unknown"
+    schema: str | None = None
+    raster: Any = None  # bimnav.grid.Grid for pre-rasterised inputs
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    def storey(self, name: str | None) -> Storey | None:
+        """The storey called ``name`` (None when the scene has no storeys or name is None)."""
+        if name is None:
+            return None
+        for s in self.storeys:
+            if s.name == name:
+                return s
+        return None
+
+    def on_storey(self, name: str | None) -> list[SceneObject]:
+        """Objects contained in storey ``name`` (all objects when ``name`` is None)."""
+        if name is None:
+            return list(self.objects)
+        return [o for o in self.objects if o.storey == name]
+
+    def families(self, objects: list[SceneObject] | None = None,
+                 roles: tuple[str, ...] = ("obstacle", "door", "stair")) -> list[Family]:
+        """Group ``objects`` (default: all) with a role in ``roles`` by family key, in first-seen order."""
+        groups: OrderedDict[str, list[SceneObject]] = OrderedDict()
+        for o in self.objects if objects is None else objects:
+            if o.role in roles:
+                groups.setdefault(o.family_key, []).append(o)
+        out = []
+        for key, objs in groups.items():
+            names = list(dict.fromkeys(o.name for o in objs if o.name))
+            descs = list(dict.fromkeys(o.description for o in objs if o.description))
+            props: dict[str, Any] = {}
+            for o in objs:
+                for k, v in o.properties.items():
+                    props.setdefault(k, v)
+            classes = [o.ifc_class for o in objs if o.ifc_class]
+            dangers = [o.danger for o in objs if o.danger is not None]
+            out.append(Family(
+                key=key,
+                ifc_class=max(set(classes), key=classes.count) if classes else None,
+                count=len(objs),
+                names=names,
+                descriptions=descs,
+                properties=props,
+                storeys=sorted({o.storey for o in objs if o.storey}),
+                object_ids=[o.id for o in objs],
+                given_danger=max(dangers) if dangers else None,
+            ))
+        return out

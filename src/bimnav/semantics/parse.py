@@ -1,0 +1,281 @@
+"""Turn a model's answer text into validated ratings, whatever shape it comes in.
+
+Accepted: the schema's ``{"assessments": [...]}``, a bare list of items, a ``{family: number}`` or
+``{family: {danger, reason}}`` mapping, any of them inside markdown fences or prose, and, when no
+JSON is found, the paper's free-text form (``Grinder: Danger Level: 0.9, Reasoning: ...``) read
+with regular expressions. Every number is clamped to [0, 1]; names that match no family asked
+for are ignored; non-numeric values are dropped so the caller fills them from the rules.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from pydantic import BaseModel, ValidationError, field_validator
+
+from bimnav.errors import AssessorError
+from bimnav.semantics.base import Rating
+from bimnav.semantics.rules import fold_text
+
+MAX_REASON_CHARS = 300
+_MAX_JSON_CANDIDATES = 200
+_FENCE = re.compile(r"```[a-zA-Z0-9_-]*\s*\n?(.*?)```", re.S)
+_NUMBER = re.compile(r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?\s*(%)?")
+_FAMILY_KEYS = ("family", "name", "family_name", "object", "item", "element")
+_DANGER_KEYS = ("danger", "danger_level", "danger_coefficient", "coefficient", "score", "rating",
+                "value", "level", "danger_score")
+_REASON_KEYS = ("reason", "reasoning", "explanation", "justification", "why", "rationale")
+_DANGER_TEXT = re.compile(
+    r"(?:danger(?:\s*(?:level|coefficient|score|rating|value))?|coefficient|score|rating)"
+    r"\**\s*(?:\([^)]*\))?\s*[:=\-]?\s*\**\s*([-+]?(?:\d+(?:\.\d*)?|\.\d+)\s*%?)", re.I)
+_REASON_TEXT = re.compile(r"(?:reason(?:ing)?|explanation|because|justification)\**\s*[:\-]\s*\**\s*(.+)", re.I)
+
+
+@dataclass
+class ParsedAnswer:
+    """What an answer yielded: ratings by family key plus notes for the audit trail."""
+
+    ratings: dict[str, Rating]
+    method: str  # "json" or "regex"
+    unknown: list[str] = field(default_factory=list)  # names in the answer matching no family
+    invalid: list[str] = field(default_factory=list)  # families whose value was not a number
+    clamped: list[str] = field(default_factory=list)  # families whose value was outside [0, 1]
+
+
+def to_danger(value: Any) -> tuple[float, bool] | None:
+    """``value`` as a danger in [0, 1] and whether it had to be clamped; None when not numeric.
+
+    >>> to_danger("0.7"), to_danger(1.4), to_danger("70%"), to_danger("high")
+    ((0.7, False), (1.0, True), (0.7, False), None)
+    """
+    if isinstance(value, bool) or value is None:
+        return None
+    if isinstance(value, (int, float)):
+        try:
+            x = float(value)
+        except OverflowError:
+            x = math.copysign(math.inf, value)
+    elif isinstance(value, str):
+        m = _NUMBER.search(value)
+        if not m:
+            return None
+        try:
+            x = float(m.group(0).rstrip("% \t\n"))
+        except (ValueError, OverflowError):
+            return None
+        if m.group(1):
+            x /= 100.0
+    else:
+        return None
+    if math.isnan(x):
+        return None
+    clamped = min(1.0, max(0.0, x))
+    return clamped, clamped != x
+
+
+class _Item(BaseModel):
+    """One assessment as the model gave it (before family matching)."""
+
+    family: str
+    danger: Any = None
+    reason: str = ""
+
+    @field_validator("reason", mode="before")
+    @classmethod
+    def _reason_text(cls, v: Any) -> str:
+        return "" if v is None else str(v)
+
+    @field_validator("family", mode="before")
+    @classmethod
+    def _family_text(cls, v: Any) -> str:
+        if not isinstance(v, (str, int, float)) or isinstance(v, bool):
+            raise ValueError("family must be a string")
+        return str(v)
+
+
+def _norm_key(k: Any) -> str:
+    return re.sub(r"[\s\-]+", "_", str(k).strip().lower())
+
+
+def _pick(d: dict[str, Any], keys: Iterable[str]) -> Any:
+    for k in keys:
+        if k in d:
+            return d[k]
+    return None
+
+
+def _item_from_dict(d: dict[Any, Any], family: Any = None) -> _Item | None:
+    nd = {_norm_key(k): v for k, v in d.items()}
+    fam = family if family is not None else _pick(nd, _FAMILY_KEYS)
+    try:
+        return _Item(family=fam, danger=_pick(nd, _DANGER_KEYS), reason=_pick(nd, _REASON_KEYS))
+    except ValidationError:
+        return None
+
+
+def _items_from_json(value: Any) -> list[_Item]:
+    """Assessment items in any of the accepted JSON shapes (empty when none)."""
+    if isinstance(value, list):
+        return [it for v in value if isinstance(v, dict) and (it := _item_from_dict(v)) is not None]
+    if not isinstance(value, dict):
+        return []
+    nd = {_norm_key(k): v for k, v in value.items()}
+    for key in ("assessments", "families", "dangers", "results", "items", "objects", "ratings"):
+        if isinstance(nd.get(key), list):
+            return _items_from_json(nd[key])
+    if _pick(nd, _FAMILY_KEYS) is not None and _pick(nd, _DANGER_KEYS) is not None:
+        item = _item_from_dict(value)
+        return [item] if item else []
+    items = []  # a mapping family -> number | {danger, reason}
+    for k, v in value.items():
+        if isinstance(v, dict):
+            item = _item_from_dict(v, family=k)
+        else:
+            try:
+                item = _Item(family=k, danger=v)
+            except ValidationError:
+                item = None
+        if item is not None:
+            items.append(item)
+    return items
+
+
+def _json_values(text: str) -> Iterable[Any]:
+    """JSON values found in ``text``: fenced blocks first, then every ``{``/``[`` start, in order."""
+    decoder = json.JSONDecoder()
+    chunks = [m.group(1) for m in _FENCE.finditer(text)] + [text]
+    tried = 0
+    for chunk in chunks:
+        for m in re.finditer(r"[\[{]", chunk):
+            tried += 1
+            if tried > _MAX_JSON_CANDIDATES:
+                return
+            try:
+                value, _ = decoder.raw_decode(chunk, m.start())
+            except (ValueError, RecursionError):
+                continue
+            yield value
+
+
+def _family_matcher(family_keys: Sequence[str]) -> tuple[dict[str, str], dict[str, str]]:
+    exact = {k: k for k in family_keys}
+    folded: dict[str, str] = {}
+    for k in family_keys:
+        folded.setdefault(fold_text(k), k)
+    return exact, folded
+
+
+def _clean_reason(reason: str) -> str:
+    reason = " ".join(reason.replace("*", " ").split())
+    return reason[:MAX_REASON_CHARS]
+
+
+def _collect(items: Iterable[_Item], family_keys: Sequence[str], raw: str, method: str) -> ParsedAnswer:
+    exact, folded = _family_matcher(family_keys)
+    out = ParsedAnswer(ratings={}, method=method)
+    for it in items:
+        key = exact.get(it.family) or folded.get(fold_text(it.family))
+        if key is None:
+            out.unknown.append(it.family[:200])
+            continue
+        if key in out.ratings:  # the first answer for a family counts
+            continue
+        value = to_danger(it.danger)
+        if value is None:
+            out.invalid.append(key)
+            continue
+        danger, clamped = value
+        if clamped:
+            out.clamped.append(key)
+        out.ratings[key] = Rating(danger=danger, reason=_clean_reason(it.reason), raw=raw)
+    return out
+
+
+def _items_from_text(text: str, family_keys: Sequence[str]) -> list[_Item]:
+    """The paper's free-text form: a line naming a family, then 'Danger Level: x' / 'Reasoning: ...'."""
+    folded = sorted(((fold_text(k), k) for k in family_keys if fold_text(k)), key=lambda p: -len(p[0]))
+    found: dict[str, dict[str, Any]] = {}
+    current: str | None = None
+    for line in text.splitlines()[:5000]:
+        fl = f" {fold_text(line)} "
+        for fk, key in folded:
+            if f" {fk} " in fl:
+                current = key
+                break
+        if current is None:
+            continue
+        entry = found.setdefault(current, {"family": current})
+        d = _DANGER_TEXT.search(line)
+        if d is None and current and ":" in line:
+            # "Grinder: 0.9 - cutting tool"
+            after = line.split(":", 1)[1]
+            d2 = re.match(r"\s*\**\s*([-+]?(?:\d+(?:\.\d*)?|\.\d+)\s*%?)", after)
+            if d2 and "danger" not in entry:
+                entry["danger"] = d2.group(1)
+        elif d is not None and "danger" not in entry:
+            entry["danger"] = d.group(1)
+        r = _REASON_TEXT.search(line)
+        if r is not None and "reason" not in entry:
+            entry["reason"] = r.group(1)
+    items = []
+    for entry in found.values():
+        if "danger" in entry:
+            try:
+                items.append(_Item(**entry))
+            except ValidationError:
+                continue
+    return items
+
+
+def parse_answer(text: str, family_keys: Sequence[str]) -> ParsedAnswer:
+    """Validated ratings for ``family_keys`` from a model's answer ``text``.
+
+    Parameters
+    ----------
+    text
+        The answer as the model returned it (JSON, JSON in prose or fences, or free text).
+    family_keys
+        The family keys that were asked for; answers for other names are ignored.
+
+    Raises
+    ------
+    AssessorError
+        When the answer holds no usable rating for any family asked for (the only error raised).
+
+    Examples
+    --------
+    >>> p = parse_answer('Sure! ```json\\n{"assessments": [{"family": "Chair", "danger": 1.5, '
+    ...                  '"reason": "x"}]}\\n```', ["Chair"])
+    >>> p.ratings["Chair"].danger, p.clamped
+    (1.0, ['Chair'])
+    """
+    if not isinstance(text, str):
+        raise AssessorError("The model's answer is not text.")
+    best: ParsedAnswer | None = None
+    for value in _json_values(text):
+        items = _items_from_json(value)
+        if not items:
+            continue
+        parsed = _collect(items, family_keys, text, "json")
+        if best is None or len(parsed.ratings) > len(best.ratings):
+            best = parsed
+        if len(best.ratings) == len(set(family_keys)):
+            break
+    if best is None or not best.ratings:
+        regex = _collect(_items_from_text(text, family_keys), family_keys, text, "regex")
+        if regex.ratings or best is None:
+            best = regex
+    if not best.ratings:
+        detail = ""
+        if best.unknown:
+            detail = f" (it named only unknown families: {', '.join(best.unknown[:3])})"
+        elif best.invalid:
+            detail = " (its values were not numbers)"
+        raise AssessorError(f"The model's answer held no usable danger rating{detail}.",
+                            hint="the families were rated by the rules instead")
+    return best

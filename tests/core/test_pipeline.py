@@ -1,0 +1,95 @@
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import bimnav
+from bimnav.compare import PAPER_VARIANTS, VARIANTS, run_variants
+from bimnav.errors import InputError, MissionError, NoPathError
+from bimnav.fields import FieldParams
+from bimnav.io.scene_json import parse_scene
+
+CORRIDOR = Path(bimnav.__file__).parent / "examples" / "corridor.json"
+DANGERS = {"Grinder": 0.9, "Other Robot": 0.8, "Chair-Breuer": 0.5, "Basic Wall:Interior Partition": 0.2,
+           "Column:Concrete 300x300": 0.2}
+
+
+@pytest.fixture(scope="module")
+def corridor():
+    scene = bimnav.load(CORRIDOR)
+    return scene, bimnav.floorplan(scene), scene.metadata["missions"][0]
+
+
+def test_every_planner_reaches_the_goal_within_its_bound(corridor):
+    _, grid, m = corridor
+    plans = run_variants(grid, m["start"], m["goal"], [*PAPER_VARIANTS, VARIANTS["cost"]], dangers=DANGERS)
+    best = plans[0].metrics["path_length_m"]
+    for p in plans:
+        assert p.path[0].tolist() == grid.world_to_cell(m["start"]).tolist()
+        assert p.path[-1].tolist() == grid.world_to_cell(m["goal"]).tolist()
+        assert p.metrics["path_length_m"] >= best - 1e-9
+        assert p.metrics["path_length_m"] <= p.metrics["bound"] * best + 1e-9 or p.planner == "cost"
+        # the robot's disc never touches an obstacle
+        assert p.metrics["min_clearance_m"] > 0.2
+
+
+def test_plans_stay_off_obstacles_in_configuration_space(corridor):
+    _, grid, m = corridor
+    p = bimnav.plan(grid, m["start"], m["goal"], planner="mha", robot_radius=0.3, dangers=DANGERS)
+    assert grid.walkable[p.path[:, 0], p.path[:, 1]].all()
+    assert p.metrics["min_clearance_m"] > 0.3
+
+
+def test_smoothing_and_danger_weighting_keep_farther_from_objects(corridor):
+    _, grid, m = corridor
+    plans = {p.planner: p for p in run_variants(grid, m["start"], m["goal"], dangers=DANGERS)}
+    assert plans["mha_smooth"].metrics["ado_m"] > plans["astar"].metrics["ado_m"]
+    grinder = {r["family"]: r["closest_m"] for r in plans["mha_danger"].closest}["Grinder"]
+    naive = {r["family"]: r["closest_m"] for r in plans["astar"].closest}["Grinder"]
+    assert grinder >= naive
+
+
+def test_start_inside_an_obstacle_names_it(corridor):
+    _, grid, m = corridor
+    with pytest.raises(MissionError, match="inside 'Grinder'.*nearest free point"):
+        bimnav.plan(grid, (6.4, 0.45), m["goal"])
+    with pytest.raises(MissionError, match="off the map"):
+        bimnav.plan(grid, (-50, 0), m["goal"])
+    with pytest.raises(MissionError, match="robot radius"):
+        bimnav.plan(grid, (0.1, 1.25), m["goal"], robot_radius=0.3)
+
+
+def test_unreachable_goal_is_a_clear_error():
+    scene = parse_scene({"floor": [{"points": [[0, 0], [10, 0], [10, 4], [0, 4]]}],
+                         "obstacles": [{"family": "Wall", "shape": "rectangle", "center": [5, 2], "size": [0.2, 4]}]})
+    grid = bimnav.floorplan(scene)
+    with pytest.raises(NoPathError, match="cannot be reached"):
+        bimnav.plan(grid, (1, 2), (9, 2))
+
+
+def test_limits_give_no_path_with_the_reason(corridor):
+    _, grid, m = corridor
+    with pytest.raises(NoPathError, match="expansion limit"):
+        bimnav.plan(grid, m["start"], m["goal"], planner="astar",
+                    search_params=bimnav.SearchParams(max_expansions=10))
+
+
+def test_bad_options_are_input_errors(corridor):
+    _, grid, m = corridor
+    with pytest.raises(InputError, match="planner"):
+        bimnav.plan(grid, m["start"], m["goal"], planner="dijkstra")
+    with pytest.raises(InputError, match="radius"):
+        bimnav.plan(grid, m["start"], m["goal"], robot_radius=-1)
+    with pytest.raises(Exception):
+        FieldParams(decay_m=0)
+
+
+def test_uniform_variants_ignore_dangers_and_weighted_use_them(corridor):
+    _, grid, _ = corridor
+    from bimnav.pipeline import object_coefficients
+
+    uniform = object_coefficients(grid, None, 0.5)
+    weighted = object_coefficients(grid, DANGERS, 0.5)
+    grinder = next(o.id for o in grid.objects if o.family == "Grinder")
+    assert uniform[grinder] == 0.5 and weighted[grinder] == 0.9
+    assert set(np.unique(list(uniform.values()))) == {0.5}
