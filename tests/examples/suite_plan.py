@@ -22,6 +22,7 @@ from shapely.ops import unary_union
 
 def world_meshes(path: Path) -> tuple[ifcopenshell.file, dict[int, trimesh.Trimesh], list[str]]:
     """Triangulate every product with world coordinates; return the file, meshes by step id, errors."""
+    ifcopenshell.get_log()  # reading the log clears it: keep only what opening and meshing report
     model = ifcopenshell.open(str(path))
     settings = ifcopenshell.geom.settings()
     settings.set("use-world-coords", True)
@@ -64,7 +65,8 @@ def rasterise(geometry: shapely.Geometry, extent: tuple[float, float, float, flo
     return shapely.contains_xy(geometry, gx, gy)
 
 
-def cell_of(point: tuple[float, float], extent: tuple[float, float, float, float], resolution: float) -> tuple[int, int]:
+def cell_of(point, extent: tuple[float, float, float, float], resolution: float) -> tuple[int, int]:
+    """(row, col) of the cell holding world ``point`` (row 0 = north)."""
     x0, _, _, y1 = extent
     return int((y1 - point[1]) / resolution), int((point[0] - x0) / resolution)
 

@@ -85,9 +85,15 @@ def test_missions_reference_the_doors_and_objects_in_the_files(scenario):
     for role, door in mission["doors"].items():
         entity = scenario.model.by_guid(door["global_id"])
         assert entity.is_a("IfcDoor") and entity.Name == door["name"], role
+    assert set(mission["objects"]) == {
+        "Chair-Breuer:Chair-Breuer",
+        "Mobile Robot:Other Robot",
+        "Concrete Floor Grinder:Grinder",
+    }
     for family, obj in mission["objects"].items():
         entity = scenario.model.by_guid(obj["global_id"])
-        assert entity.IsTypedBy[0].RelatingType.Name == family
+        assert entity.Name.startswith(family + ":")
+        assert entity.IsTypedBy[0].RelatingType.Name == obj["type"]
         assert entity.Description == obj["description"]
     assert mission["storey"] == "Level 1"
     assert mission["robot_radius"] == pytest.approx(0.2)
@@ -97,5 +103,10 @@ def test_missions_document_carries_the_papers_danger_levels():
     from bimnav.examples import load_missions_document
 
     levels = {k: v["danger"] for k, v in load_missions_document()["paper_danger_levels"].items()}
-    assert levels == {"Basic Wall:Interior Partition": 0.2, "Chair-Breuer": 0.5, "Other Robot": 0.8, "Grinder": 0.9}
+    assert levels == {
+        "Basic Wall:Interior Partition": 0.2,
+        "Chair-Breuer:Chair-Breuer": 0.5,
+        "Mobile Robot:Other Robot": 0.8,
+        "Concrete Floor Grinder:Grinder": 0.9,
+    }
     assert set(load_missions()) == {"scenario1", "scenario2"}

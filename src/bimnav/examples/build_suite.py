@@ -140,27 +140,30 @@ SPACES = (
 
 # --- the three scored objects, per scenario ------------------------------------------------
 SCENARIO_OBJECTS: dict[int, dict[str, Placement2D]] = {
-    # Near the direct route corridor -> Door A-main -> goal, each >= 0.9 m clear of the others.
+    # In a row along the direct route across Lab 101, each about 0.2 m beside it (turned to follow
+    # it), all on the same side: the shortest path grazes them, and the free floor on the other
+    # side lets a safer path keep away at almost no extra length (as in the paper's Table 1).
     1: {
-        "chair": Placement2D(3.35, 3.75, 90.0),
-        "robot": Placement2D(0.75, 3.2, 90.0),
-        "grinder": Placement2D(3.4, 1.55, 0.0),
+        "robot": Placement2D(3.584, 3.344, -29.2),
+        "chair": Placement2D(4.384, 2.932, -29.2),
+        "grinder": Placement2D(5.267, 2.461, -29.2),
     },
-    # Clustered at Door A-main: robot in the corridor south of it, grinder and chair just inside.
+    # Clustered at Door A-main: the robot in the corridor just north of it, the grinder and the
+    # chair just inside, leaving a passable gap of about 0.58 m between them.
     2: {
-        "robot": Placement2D(1.85, 1.95, 90.0),
-        "grinder": Placement2D(2.75, 2.0, 90.0),
-        "chair": Placement2D(2.75, 3.75, 0.0),
+        "robot": Placement2D(1.85, 3.95, 90.0),
+        "grinder": Placement2D(2.75, 2.25, 90.0),
+        "chair": Placement2D(2.75, 3.7, 0.0),
     },
 }
 
 MISSIONS: dict[int, dict[str, Any]] = {
     1: {
-        "start": [1.2, 4.6],
-        "goal": [4.4, 2.6],
+        "start": [2.7, 3.3],
+        "goal": [6.1, 1.4],
         "context": (
             "Construction fit-out of the suite: a movable office chair, another autonomous robot "
-            "and a walk-behind concrete floor grinder are in use near the route into Lab 101."
+            "and a walk-behind concrete floor grinder are in use along the route across Lab 101."
         ),
         "paper_results": {
             "Naive A*": {"path_length": 4.29, "ado": 0.34},
@@ -183,12 +186,16 @@ MISSIONS: dict[int, dict[str, Any]] = {
     },
 }
 
-# The paper's GPT-3.5 output (its "Object Evaluation and Danger Coefficients"), keyed by family.
+# The paper's GPT-3.5 output (its "Object Evaluation and Danger Coefficients"), keyed by the
+# Revit "Family:Type" of the elements (their names are "Family:Type:Id", as Revit exports them).
 PAPER_DANGER = {
     PARTITION_TYPE: {"danger": 0.2, "reason": "Static objects, easily navigated around. Low danger level."},
-    "Chair-Breuer": {"danger": 0.5, "reason": "Potential obstruction, moderate risk."},
-    "Other Robot": {"danger": 0.8, "reason": "Dynamic object with unpredictable movements. Higher risk."},
-    "Grinder": {
+    "Chair-Breuer:Chair-Breuer": {"danger": 0.5, "reason": "Potential obstruction, moderate risk."},
+    "Mobile Robot:Other Robot": {
+        "danger": 0.8,
+        "reason": "Dynamic object with unpredictable movements. Higher risk.",
+    },
+    "Concrete Floor Grinder:Grinder": {
         "danger": 0.9,
         "reason": "High-risk due to cutting capabilities and potential for serious harm. Highest danger level.",
     },
@@ -204,6 +211,15 @@ def stable_guid(label: str) -> str:
     22
     """
     return ifcopenshell.guid.compress(uuid.uuid5(GUID_NAMESPACE, label).hex)
+
+
+def revit_family(name: str) -> str:
+    """The ``Family:Type`` part of a Revit-style element name ``Family:Type:Id``.
+
+    >>> revit_family("Mobile Robot:Other Robot:1042")
+    'Mobile Robot:Other Robot'
+    """
+    return ":".join(name.split(":")[:2])
 
 
 def placement_matrix(x: float, y: float, z: float = 0.0, angle_deg: float = 0.0) -> np.ndarray:
@@ -235,7 +251,6 @@ class SuiteBuilder:
         self.labels: dict[int, str] = {}
         self.types: dict[str, ifcopenshell.entity_instance] = {}
         self.walls: dict[str, ifcopenshell.entity_instance] = {}
-        self.doors: dict[str, ifcopenshell.entity_instance] = {}
         self.styles: dict[str, ifcopenshell.entity_instance] = {}
 
     # --- plumbing ------------------------------------------------------------------------
@@ -352,11 +367,13 @@ class SuiteBuilder:
         return self.types[name]
 
     def _assign_type(self, product, type_entity) -> None:
+        # The type carries PredefinedType / ElementType; the API clears the occurrence's own
+        # PredefinedType and ObjectType so that an element is not typed twice.
         ifcopenshell.api.type.assign_type(self.f, related_objects=[product], relating_type=type_entity)
 
     def _slab(self) -> None:
         slab_type = self._type("IfcSlabType", "Floor:Concrete 200mm", PredefinedType="FLOOR")
-        slab = self._create("IfcSlab", "slab:floor", "Floor:Concrete 200mm:Level 1", PredefinedType="FLOOR")
+        slab = self._create("IfcSlab", "slab:floor", "Floor:Concrete 200mm:Level 1")
         slab.Description = "Floor slab under the whole suite, top at z = 0"
         self._place(slab, placement_matrix(0.0, 0.0, -0.2))
         self._body(slab, [self._box(0.0, 0.0, 0.0, 12.0, 9.0, 0.2)], "slab")
@@ -381,12 +398,7 @@ class SuiteBuilder:
         partition = self._type("IfcWallType", PARTITION_TYPE, PredefinedType="PARTITIONING")
         for spec in EXTERIOR_WALLS + PARTITIONS:
             type_entity = exterior if spec.exterior else partition
-            wall = self._create(
-                "IfcWall",
-                f"wall:{spec.key}",
-                f"{type_entity.Name}:{spec.key}",
-                PredefinedType="SOLIDWALL" if spec.exterior else "PARTITIONING",
-            )
+            wall = self._create("IfcWall", f"wall:{spec.key}", f"{type_entity.Name}:{spec.key}")
             wall.Description = spec.where
             wall.Tag = spec.key
             matrix, length, thickness = wall_frame(spec)
@@ -438,12 +450,10 @@ class SuiteBuilder:
                 "IfcDoor",
                 f"door:{spec.key}",
                 spec.name,
-                PredefinedType="DOOR",
                 OperationType="SINGLE_SWING_LEFT",
                 OverallWidth=DOOR_WIDTH,
                 OverallHeight=DOOR_HEIGHT,
             )
-            door.ObjectType = DOOR_TYPE
             door.Description = f"Single flush door {spec.connects[0]} -> {spec.connects[1]}"
             door.Tag = spec.key
             self._place(door, matrix)
@@ -470,7 +480,6 @@ class SuiteBuilder:
             )
             self._pset(door, "bimnav_Site", {"Status": "open", "Connects": " -> ".join(spec.connects)})
             self._contain([door])
-            self.doors[spec.key] = door
 
     # --- the three scored objects --------------------------------------------------------
     def _objects(self) -> None:
@@ -488,12 +497,13 @@ class SuiteBuilder:
             "Pset_ManufacturerTypeInformation",
             {"Manufacturer": "Generic", "ModelLabel": "Breuer side chair", "ModelReference": "Chair-Breuer"},
         )
-        chair = self._create("IfcFurniture", "object:chair", "Chair-Breuer:Chair-Breuer:1041", PredefinedType="CHAIR")
-        chair.ObjectType = "Chair-Breuer"
+        chair = self._create("IfcFurniture", "object:chair", "Chair-Breuer:Chair-Breuer:1041")
         chair.Description = "Office chair, movable"
         # 0.50 (x) by 0.55 (y), seat top 0.45 m, back 0.85 m; the back is on the +y side.
         leg = 0.03
-        items = [self._box(sx - leg / 2, sy - leg / 2, 0.0, leg, leg, 0.42) for sx in (-0.22, 0.22) for sy in (-0.23, 0.2)]
+        items = [
+            self._box(sx - leg / 2, sy - leg / 2, 0.0, leg, leg, 0.42) for sx in (-0.22, 0.22) for sy in (-0.23, 0.2)
+        ]
         items += [
             self._box(-0.25, -0.275, 0.42, 0.50, 0.52, 0.03),  # seat
             self._box(-0.235, 0.2 - leg / 2, 0.45, leg, leg, 0.40),  # back posts
@@ -518,10 +528,7 @@ class SuiteBuilder:
             "Pset_ManufacturerTypeInformation",
             {"Manufacturer": "Generic", "ModelLabel": "Four-wheel autonomous mobile platform"},
         )
-        robot = self._create(
-            "IfcBuildingElementProxy", "object:robot", "Mobile Robot:Other Robot:1042", PredefinedType="USERDEFINED"
-        )
-        robot.ObjectType = "Mobile Robot:Other Robot"
+        robot = self._create("IfcBuildingElementProxy", "object:robot", "Mobile Robot:Other Robot:1042")
         robot.Description = "Autonomous mobile robot operating in the suite; moves unpredictably"
         # 1.10 (x) by 0.50 (y) by 0.60 m: chassis on four wheels, bumpers, a lidar mast.
         items = [self._box(-0.5, -0.19, 0.12, 1.0, 0.38, 0.28)]
@@ -546,10 +553,7 @@ class SuiteBuilder:
             "Pset_ManufacturerTypeInformation",
             {"Manufacturer": "Generic", "ModelLabel": "Walk-behind planetary floor grinder, 600 mm head"},
         )
-        grinder = self._create(
-            "IfcBuildingElementProxy", "object:grinder", "Concrete Floor Grinder:Grinder:1043", PredefinedType="USERDEFINED"
-        )
-        grinder.ObjectType = "Concrete Floor Grinder:Grinder"
+        grinder = self._create("IfcBuildingElementProxy", "object:grinder", "Concrete Floor Grinder:Grinder:1043")
         grinder.Description = "Walk-behind concrete floor grinder with rotating abrasive discs"
         # 1.20 (x) by 0.60 (y) by 1.10 m: grinding head (+x), motor, frame, rear wheels, handle (-x).
         items = [
@@ -676,7 +680,8 @@ def missions_document(models: dict[int, ifcopenshell.file]) -> dict[str, Any]:
             "robot_radius": ROBOT_RADIUS,
             "context": mission["context"],
             "objects": {
-                e.IsTypedBy[0].RelatingType.Name: {
+                revit_family(e.Name): {
+                    "type": e.IsTypedBy[0].RelatingType.Name,
                     "name": e.Name,
                     "global_id": e.GlobalId,
                     "ifc_class": e.is_a(),

@@ -26,10 +26,10 @@ class FieldParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     k_rep: float = Field(1.0, gt=0, le=1e6, description="repulsive strength (metres of detour per unit danger at contact)")
-    decay_m: float = Field(0.5, gt=0, le=100, description="decay length lambda of exp(-D/lambda), metres")
+    decay_m: float = Field(0.3, gt=0, le=100, description="decay length lambda of exp(-D/lambda), metres")
     epsilon: float = Field(1e-3, gt=0, lt=1, description="cut-off below which a repulsive term is dropped")
     k_att: float = Field(1.0, ge=0, le=1e6, description="attractive coefficient of 0.5*k_att*D_goal")
-    smoothing_sigma_m: float = Field(0.0, ge=0, le=100, description="Gaussian smoothing sigma, metres (0 = off)")
+    smoothing_sigma_m: float = Field(0.5, ge=0, le=100, description="Gaussian smoothing sigma, metres (0 = off)")
     default_danger: float = Field(0.5, ge=0, le=1, description="danger coefficient of objects with none assessed (the paper's 0.5)")
     boundary_danger: float = Field(0.2, ge=0, le=1, description="danger of the floor's edge when danger-weighted (static structure)")
     sign: Literal["standard", "paper"] = "standard"

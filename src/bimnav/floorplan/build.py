@@ -105,6 +105,33 @@ def _band_footprint(obj: SceneObject, z_lo: float, z_hi: float):
     return obj.footprint
 
 
+def _band_footprints(objects: list[SceneObject], z_lo: float, z_hi: float, use_cache: bool = True) -> list:
+    """:func:`_band_footprint` of each object; mesh cuts go through the on-disk footprint cache."""
+    from .section import ALGORITHM_ID, band_footprint
+
+    out: list = [None] * len(objects)
+    with_mesh = [i for i, o in enumerate(objects) if o.mesh is not None and _overlaps(o.mesh.z_range, z_lo, z_hi)]
+    if with_mesh:
+        cut = lambda mesh: band_footprint(mesh, z_lo, z_hi)  # noqa: E731
+        meshes = [objects[i].mesh for i in with_mesh]
+        if use_cache:
+            from ..io.footprint_cache import cached_footprints
+
+            geoms = cached_footprints(meshes, f"band {z_lo:.6f} {z_hi:.6f} {ALGORITHM_ID}", cut)
+        else:
+            geoms = [cut(m) for m in meshes]
+        for i, g in zip(with_mesh, geoms, strict=True):
+            out[i] = g
+    for i, o in enumerate(objects):
+        if o.mesh is None:
+            out[i] = _band_footprint(o, z_lo, z_hi)
+    return out
+
+
+def _overlaps(z_range: tuple[float, float], z_lo: float, z_hi: float) -> bool:
+    return z_range[1] >= z_lo and z_range[0] <= z_hi
+
+
 def _plan(obj: SceneObject):
     """The whole plan area of an object (spaces, slabs, door passages)."""
     if obj.footprint is not None:
@@ -116,9 +143,41 @@ def _plan(obj: SceneObject):
     return None
 
 
-def _door_passage(obj: SceneObject, z_lo: float, z_hi: float):
-    """Where an open door lets the robot through: its opening (footprint), else its own plan."""
-    return _plan(obj) if obj.footprint is not None else _band_footprint(obj, z_lo, z_hi) or _plan(obj)
+def widen_through_wall(geom, extra: float):
+    """The geometry plus its oriented bounding box lengthened by ``extra`` at both ends of its short axis.
+
+    A door opening is a thin box through the wall; the rooms' spaces stop at the wall faces.
+    Lengthening the box across the wall makes the passage overlap both rooms by ``extra``, so
+    it stays connected at any resolution, without widening the passage along the wall.
+
+    Examples
+    --------
+    >>> from shapely.geometry import box
+    >>> [round(b, 6) for b in widen_through_wall(box(0, 0, 0.9, 0.1), 0.05).bounds]
+    [0.0, -0.05, 0.9, 0.15]
+    """
+    rect = shapely.oriented_envelope(geom)
+    if rect.geom_type != "Polygon":
+        return geom
+    c = np.asarray(rect.exterior.coords)[:4]
+    e1, e2 = c[1] - c[0], c[2] - c[1]
+    long_edge, short_edge = (e1, e2) if np.hypot(*e1) >= np.hypot(*e2) else (e2, e1)
+    depth = float(np.hypot(*short_edge))
+    if depth == 0:
+        return geom
+    across = short_edge / depth
+    centre = c.mean(axis=0)
+    half_long, half_short = 0.5 * long_edge, (0.5 * depth + extra) * across
+    corners = [centre - half_long - half_short, centre + half_long - half_short,
+               centre + half_long + half_short, centre - half_long + half_short]
+    return shapely.union(geom, shapely.Polygon(corners))
+
+
+def _door_passage(obj: SceneObject, z_lo: float, z_hi: float, extra: float):
+    """Where an open door lets the robot through: its opening (footprint), else its own plan,
+    lengthened across the wall by ``extra`` metres."""
+    geom = _plan(obj) if obj.footprint is not None else _band_footprint(obj, z_lo, z_hi) or _plan(obj)
+    return widen_through_wall(geom, extra) if _valid(geom) else geom
 
 
 def _candidates(scene: Scene, storey_name: str | None, z_lo: float, z_hi: float) -> list[SceneObject]:
@@ -136,6 +195,37 @@ def _candidates(scene: Scene, storey_name: str | None, z_lo: float, z_hi: float)
 
 def _valid(geom) -> bool:
     return geom is not None and not shapely.is_empty(geom)
+
+
+#: A slab supports a storey's floor when its top lies this far (metres) below .. above the floor.
+SUPPORT_BELOW, SUPPORT_ABOVE = 0.5, 0.3
+#: Use the slabs to cut holes (stair wells, voids) only when they carry most of the spaces.
+MIN_SUPPORT_COVERAGE = 0.5
+
+
+def _on_supporting_slabs(scene: Scene, space_geoms: list, floor_z: float) -> tuple[list, str]:
+    """Spaces cut to the slabs that carry the floor, so a void in the slab (a stair well under a
+    gallery) is not floor even where a space spans it.
+
+    Slabs of any storey count when their top lies near the floor. Where the slabs carry less than
+    half of the spaces (a model with missing slabs), the spaces are used as they are.
+    """
+    support = []
+    for o in scene.objects:
+        if o.role != "slab":
+            continue
+        zr = _mesh_z_range(o)
+        if zr is not None and floor_z - SUPPORT_BELOW <= zr[1] <= floor_z + SUPPORT_ABOVE:
+            geom = _plan(o)
+            if _valid(geom):
+                support.append(geom)
+    if not support:
+        return space_geoms, "spaces"
+    spaces = shapely.union_all(space_geoms)
+    carried = shapely.intersection(spaces, shapely.buffer(shapely.union_all(support), 0.02, join_style="mitre"))
+    if spaces.area <= 0 or carried.area < MIN_SUPPORT_COVERAGE * spaces.area:
+        return space_geoms, "spaces"
+    return [carried], "spaces on slabs"
 
 
 def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: float = 0.05,
@@ -189,29 +279,34 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
         raise StoreyError(f"{where} has no walkable area (no spaces, slabs or floor polygons)",
                           "add IfcSpace/IfcSlab elements or floor polygons, or choose another storey")
 
+    area_source = "spaces" if spaces else "slabs"
+    if spaces:
+        area_geoms, area_source = _on_supporting_slabs(scene, area_geoms, floor_z)
+
     doors = [o for o in objects if o.role == "door"]
     open_doors: list[tuple[SceneObject, object]] = []
     closed_ids: list[int] = []
     for o in doors:
         if door_state(o, door_states) == "open":
-            geom = _door_passage(o, z_lo, z_hi)
+            geom = _door_passage(o, z_lo, z_hi, extra=max(resolution, 0.05))
             if _valid(geom):
                 open_doors.append((o, geom))
         else:
             closed_ids.append(o.id)
 
-    candidates = _candidates(scene, storey_name, z_lo, z_hi)
+    candidates = [o for o in _candidates(scene, storey_name, z_lo, z_hi)
+                  if o.role in BLOCKING_ROLES or (o.role == "door" and o.id in closed_ids)]
     if progress:
         progress(f"cutting {len(candidates)} objects at {z_lo:.2f}..{z_hi:.2f} m")
+    cut = _band_footprints(candidates, z_lo, z_hi, use_cache=scene.metadata.get("cache", True))
     blocking: list[tuple[SceneObject, object]] = []
-    for o in candidates:
-        closed = o.role == "door" and o.id in closed_ids
-        if o.role in BLOCKING_ROLES or closed:
-            geom = _band_footprint(o, z_lo, z_hi)
-            if closed and o.footprint is not None and o.mesh is not None:
-                geom = shapely.union_all([g for g in (geom, o.footprint) if _valid(g)]) if _valid(geom) else o.footprint
-            if _valid(geom):
-                blocking.append((o, geom))
+    for o, geom in zip(candidates, cut, strict=True):
+        if o.role == "stair" and _valid(geom):
+            geom = _plan(o)  # a ground robot neither climbs a stair nor drives under it
+        if o.role == "door" and o.mesh is not None and _valid(o.footprint):
+            geom = shapely.union(geom, o.footprint) if _valid(geom) else o.footprint  # the whole opening
+        if _valid(geom):
+            blocking.append((o, geom))
 
     area = shapely.union_all(area_geoms + [g for _, g in open_doors])
     origin, shape = grid_frame(area.bounds, resolution, margin, max_cells)
@@ -233,7 +328,7 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
     blocking_ids = sorted({o.id for o, _ in blocking})
     return Grid(resolution=resolution, origin=origin, walkable=walkable, labels=labels,
                 objects=scene.objects, storey=storey_name,
-                metadata={"floor_z": floor_z, "band": [z_lo, z_hi],
+                metadata={"floor_z": floor_z, "band": [z_lo, z_hi], "floor_area_from": area_source,
                           "blocking_ids": blocking_ids,
                           "door_ids": [o.id for o in doors],
                           "open_door_ids": [o.id for o, _ in open_doors],

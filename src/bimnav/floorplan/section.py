@@ -11,10 +11,15 @@ footprint of the part between ``z_lo`` and ``z_hi`` is exactly
   the whole band and so have only vertical faces there).
 
 A few extra cross-sections make this robust to the non-watertight meshes common in IFC and
-glTF files; open section lines (a single-surface glass panel) are kept as thin strips.
+glTF files. Cuts are filled by the non-zero winding rule of their segments oriented by the face
+normals, so a room enclosed by walls stays empty while overlapping solids merge; open section
+lines (a single-surface glass panel) are kept as thin strips.
 """
 
 from __future__ import annotations
+
+import hashlib
+from pathlib import Path
 
 import numpy as np
 import shapely
@@ -22,13 +27,15 @@ import trimesh
 
 from ..scene import Mesh
 
-#: Coordinates are snapped to this grid (metres) before polygon overlays, to keep them robust.
+#: Section lines are snapped to this grid (metres) before noding, so cut rings close exactly.
 GRID_SIZE = 1e-4
 #: Half-width (metres) of the strip an open section line (a surface without thickness) becomes.
 OPEN_LINE_HALF_WIDTH = 0.01
 #: How many horizontal cross-sections to take inside the band (at least 1 is exact for closed meshes).
 SECTION_LEVELS = 3
 _MIN_AREA = 1e-9  # m^2: projected triangles smaller than this are vertical or degenerate
+#: Identifies this algorithm in cache keys: a change to this file invalidates cached footprints.
+ALGORITHM_ID = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()[:12]
 
 
 def _projected_triangles(vertices: np.ndarray, faces: np.ndarray):
@@ -42,25 +49,43 @@ def _projected_triangles(vertices: np.ndarray, faces: np.ndarray):
     if not keep.any():
         return None
     rings = np.concatenate([tri[keep], tri[keep][:, :1]], axis=1)  # closed rings (K, 4, 2)
-    polys = shapely.polygons(rings)
-    return shapely.union_all(polys, grid_size=GRID_SIZE)
+    # a floating-point union is several times faster than a snapped one and robust in GEOS >= 3.9
+    return shapely.union_all(shapely.polygons(rings))
 
 
-def _even_odd_faces(lines):
-    """Polygons enclosed by closed section lines, holes kept (even-odd rule), plus open lines as strips."""
+def _winding_numbers(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """Winding number of oriented segments ``(S, 2, 2)`` around each point ``(P, 2)`` (ray casting to +x)."""
+    a, b = segments[:, 0], segments[:, 1]
+    out = np.zeros(len(points), dtype=np.int64)
+    for start in range(0, len(points), 256):  # chunks bound the (P, S) temporaries
+        px = points[start:start + 256, 0:1]
+        py = points[start:start + 256, 1:2]
+        up = (a[:, 1] <= py) & (b[:, 1] > py)
+        down = (b[:, 1] <= py) & (a[:, 1] > py)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x_cross = a[:, 0] + (py - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+        right = x_cross > px
+        out[start:start + 256] = (up & right).sum(axis=1) - (down & right).sum(axis=1)
+    return out
+
+
+def _solid_faces(segments: np.ndarray):
+    """The plan area inside a cut, from segments oriented with the solid on their left.
+
+    The cut lines are noded and polygonised; a face is solid where the oriented cut winds
+    around it (non-zero rule), so a room enclosed by walls and the hole of a tube stay empty
+    while overlapping solids merge. Lines that close no face (open surfaces) become thin strips.
+    """
+    lines = shapely.linestrings(segments)
     noded = shapely.union_all(lines, grid_size=GRID_SIZE)
     faces, cuts, dangles, invalid = shapely.polygonize_full([noded])
     parts = []
     face_list = np.asarray(shapely.get_parts(faces))
-    face_list = face_list[shapely.area(face_list) > _MIN_AREA] if len(face_list) else face_list
     if len(face_list):
-        # a face is solid when it lies inside an even number of other faces' outlines
-        outlines = shapely.polygons(shapely.get_exterior_ring(face_list))
-        probes = shapely.point_on_surface(face_list)
-        tree = shapely.STRtree(outlines)
-        probe_idx, _ = tree.query(probes, predicate="within")
-        depth = np.bincount(probe_idx, minlength=len(face_list)) - 1  # minus the face itself
-        solid = face_list[depth % 2 == 0]
+        face_list = face_list[shapely.area(face_list) > _MIN_AREA]
+    if len(face_list):
+        probes = shapely.get_coordinates(shapely.point_on_surface(face_list))
+        solid = face_list[_winding_numbers(probes, segments) != 0]
         if len(solid):
             parts.append(shapely.union_all(solid, grid_size=GRID_SIZE))
     loose = [g for g in (cuts, dangles, invalid) if not shapely.is_empty(g)]
@@ -71,15 +96,20 @@ def _even_odd_faces(lines):
 
 def _cross_section(tmesh: trimesh.Trimesh, z: float):
     """The plan area enclosed by the mesh's cut at height ``z`` (list of geometries, maybe empty)."""
-    segments = trimesh.intersections.mesh_plane(tmesh, plane_normal=[0.0, 0.0, 1.0],
-                                                 plane_origin=[0.0, 0.0, z])
+    segments, face_index = trimesh.intersections.mesh_plane(
+        tmesh, plane_normal=[0.0, 0.0, 1.0], plane_origin=[0.0, 0.0, z], return_faces=True)
     if len(segments) == 0:
         return []
-    lines = shapely.linestrings(np.asarray(segments)[:, :, :2])
-    lines = lines[shapely.length(lines) > 0]
-    if len(lines) == 0:
+    seg = np.asarray(segments, dtype=float)[:, :, :2]
+    direction = seg[:, 1] - seg[:, 0]
+    keep = np.hypot(direction[:, 0], direction[:, 1]) > 0
+    seg, direction, normal = seg[keep], direction[keep], tmesh.face_normals[np.asarray(face_index)[keep]][:, :2]
+    if len(seg) == 0:
         return []
-    return _even_odd_faces(lines)
+    # orient each segment so the face's outward normal is on its right: the solid is on its left
+    flip = direction[:, 1] * normal[:, 0] - direction[:, 0] * normal[:, 1] < 0
+    seg[flip] = seg[flip][:, ::-1]
+    return _solid_faces(seg)
 
 
 def _section_levels(z_lo: float, z_hi: float, vertex_z: np.ndarray) -> list[float]:
@@ -116,7 +146,7 @@ def _clean(geometry):
     polys = [g for g in shapely.get_parts(geometry) if g.geom_type in ("Polygon", "MultiPolygon")]
     if not polys:
         return None
-    merged = shapely.union_all(polys, grid_size=GRID_SIZE)
+    merged = polys[0] if len(polys) == 1 else shapely.union_all(polys)
     return None if shapely.is_empty(merged) or merged.area <= _MIN_AREA else merged
 
 
@@ -165,7 +195,7 @@ def band_footprint(mesh: Mesh, z_lo: float, z_hi: float):
     if not parts:
         # only vertical surfaces without a closed outline: keep their traces as thin strips
         return _clean(_vertical_traces(clipped_v, clipped_f))
-    return _clean(shapely.union_all(parts, grid_size=GRID_SIZE))
+    return _clean(shapely.union_all(parts))
 
 
 def _vertical_traces(vertices: np.ndarray, faces: np.ndarray):

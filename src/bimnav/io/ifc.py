@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import shapely
 
 from ..errors import InputError, UnsupportedFormatError
 from ..scene import Mesh, Scene, SceneObject, Storey
@@ -99,7 +100,7 @@ def load_ifc(path: str | Path, *, progress: ProgressArg = None, cache: bool = Tr
     storeys, notes = _storeys(storey_entities, storey_names, objects, unit)
     return Scene(
         objects=objects, storeys=storeys, source=str(path), format="ifc", schema=schema,
-        metadata={"unit_scale": unit, "geometry_cached": cached,
+        metadata={"unit_scale": unit, "cache": cache, "geometry_cached": cached,
                   "geometry_seconds": round(time.perf_counter() - t0, 3),
                   "elements_without_geometry": without_geometry, "storey_notes": notes},
     )
@@ -313,11 +314,27 @@ def _scene_object(index: int, element, mesh: Mesh, storey_names: dict[int, str],
     opening = openings.get(element.id())
     opening_mesh = meshes.get(opening.id()) if opening is not None else None
     if opening_mesh is not None:
-        from ..floorplan.section import plan_footprint
-
-        obj.footprint = plan_footprint(opening_mesh)
+        obj.footprint = _passage_through_host(opening, opening_mesh, meshes)
         obj.z_range = opening_mesh.z_range
     return obj
+
+
+def _passage_through_host(opening, opening_mesh: Mesh, meshes: dict[int, Mesh]):
+    """The plan of an opening where it cuts its host wall: wall thickness x opening width.
+
+    Opening bodies are often deeper than the wall (1 m boxes in some exporters); only the
+    part inside the wall's plan is the passage.
+    """
+    from ..floorplan.section import plan_footprint
+
+    hole = plan_footprint(opening_mesh)
+    hosts = [rel.RelatingBuildingElement for rel in getattr(opening, "VoidsElements", None) or ()]
+    host_plans = [plan_footprint(meshes[h.id()]) for h in hosts if h.id() in meshes]
+    host_plans = [p for p in host_plans if p is not None]
+    if hole is None or not host_plans:
+        return hole
+    through = hole.intersection(host_plans[0] if len(host_plans) == 1 else shapely.union_all(host_plans))
+    return through if not through.is_empty and through.area > 0.05 * hole.area else hole
 
 
 def element_properties(element) -> dict[str, Any]:
@@ -419,13 +436,38 @@ def _storeys(entities: list, names: dict[int, str], objects: list[SceneObject],
 
 
 def _reporter(progress: ProgressArg) -> Callable[[str], None] | None:
-    """A message sink for ``progress`` (see :func:`load_ifc`)."""
+    """A message sink for ``progress`` (see :func:`load_ifc`): a tqdm bar on a terminal, else lines."""
     if callable(progress):
         return progress
-    if progress is False or (progress is None and not sys.stderr.isatty()):
+    tty = sys.stderr.isatty()
+    if progress is False or (progress is None and not tty):
         return None
+    if tty:
+        return _TqdmReporter()
 
     def to_stderr(message: str) -> None:
         print(f"bimnav: {message}", file=sys.stderr, flush=True)
 
     return to_stderr
+
+
+class _TqdmReporter:
+    """Turns ``"tessellating NAME: P%"`` messages into a tqdm bar on stderr; other messages are printed."""
+
+    def __init__(self) -> None:
+        self.bar = None
+
+    def __call__(self, message: str) -> None:
+        from tqdm import tqdm
+
+        head, _, tail = message.rpartition(": ")
+        percent = tail.split("%")[0]
+        if head.startswith("tessellating") and percent.isdigit():
+            if self.bar is None:
+                self.bar = tqdm(total=100, desc=head, unit="%", file=sys.stderr, leave=False)
+            self.bar.update(int(percent) - self.bar.n)
+            if int(percent) >= 100:
+                self.bar.close()
+                self.bar = None
+        else:
+            print(f"bimnav: {message}", file=sys.stderr, flush=True)

@@ -67,7 +67,7 @@ def explain(chosen: Mapping[str, Any], baseline: Mapping[str, Any] | None, famil
         for row in ranked:
             fam = row["family"]
             info = reasons.get(fam, {})
-            why = info.get("reason") or "no reason recorded"
+            why = (info.get("reason") or "no reason recorded").rstrip(". ")
             text = f"- **{fam}** (danger {row['danger']:.2f}: {why}) — closest {row['closest_m']:.2f} m"
             if fam in base_near:
                 delta = row["closest_m"] - base_near[fam]["closest_m"]

@@ -119,29 +119,42 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
     """The floor plan with objects coloured by danger, the potential field (if given) and paths."""
     ncols = 2 if field is not None else 1
     rows, cols = grid.shape
-    width = min(16.0, 4.5 * ncols * max(1.0, cols / max(rows, 1)) + 2.5)
-    fig, axes = plt.subplots(1, ncols, figsize=(width, 5.0), squeeze=False)
+    width = min(18.0, 5.5 * ncols * max(1.0, cols / max(rows, 1)) + 3.0)
+    fig, axes = plt.subplots(1, ncols, figsize=(width, 5.6), squeeze=False)
     ax = axes[0][0]
     draw_objects_by_danger(ax, grid, coefficients)
     for k, (label, wp) in enumerate(paths):
         draw_path(ax, wp, label, PATH_COLOURS[k % len(PATH_COLOURS)])
-    if paths:
-        ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.01), fontsize=7, ncol=min(4, len(paths)), frameon=False)
     danger_legend(ax, grid, coefficients)
-    ax.set_title(title, fontsize=9, loc="right")
+    ax.set_title("objects coloured by danger", fontsize=9)
     if field is not None:
-        im = draw_field(axes[0][1], grid, field, "potential field")
-        fig.colorbar(im, ax=axes[0][1], shrink=0.8)
-        for _, wp in paths:
-            axes[0][1].plot(wp[:, 0], wp[:, 1], "-", color="white", lw=1.2)
-    fig.tight_layout()
+        fax = axes[0][1]
+        im = draw_field(fax, grid, field, "repulsive potential")
+        draw_obstacles(fax, grid)
+        fig.colorbar(im, ax=fax, shrink=0.8)
+        for k, (_, wp) in enumerate(paths):
+            fax.plot(wp[:, 0], wp[:, 1], "-", color=PATH_COLOURS[k % len(PATH_COLOURS)], lw=1.4)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout(rect=(0, 0.06 if paths else 0, 1, 1))
+    if paths:
+        fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=min(5, len(paths)), fontsize=9,
+                   frameon=False)
     return fig
+
+
+def draw_obstacles(ax, grid: Grid) -> None:
+    """Occupied cells in translucent black, over a field."""
+    occupied = (grid.labels >= 0) & ~grid.walkable
+    ax.imshow(np.ma.masked_where(~occupied, occupied.astype(float)), cmap=ListedColormap(["#000000"]),
+              extent=grid.extent, interpolation="nearest", alpha=0.55)
 
 
 def field_figure(grid: Grid, field: np.ndarray, title: str, vmax: float | None = None) -> plt.Figure:
     rows, cols = grid.shape
     fig, ax = plt.subplots(figsize=(min(12.0, 5.0 * max(1.0, cols / max(rows, 1)) + 1.5), 5.0))
     im = draw_field(ax, grid, field, title, vmax)
+    draw_obstacles(ax, grid)
     fig.colorbar(im, ax=ax, shrink=0.8, label="potential")
     fig.tight_layout()
     return fig
@@ -153,5 +166,22 @@ def floorplan_figure(grid: Grid, title: str = "") -> plt.Figure:
     fig, ax = plt.subplots(figsize=(min(14.0, 6.0 * max(1.0, cols / max(rows, 1)) + 3.0), 6.0))
     draw_objects_by_class(ax, grid)
     ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def evaluation_figure(ev) -> plt.Figure:
+    """Length ratio against ADO ratio per mission, one colour per safe planner."""
+    fig, ax = plt.subplots(figsize=(6.0, 4.5))
+    for k, (name, summary) in enumerate(ev.planners.items()):
+        rows = [m["results"][name] for m in ev.missions]
+        ax.scatter([r["length_ratio"] for r in rows], [r["ado_ratio"] for r in rows], s=18,
+                   color=PATH_COLOURS[k % len(PATH_COLOURS)], label=summary["label"], alpha=0.8)
+    ax.axvline(1.0, color="grey", lw=0.8)
+    ax.axhline(1.0, color="grey", lw=0.8)
+    ax.set_xlabel("path length / naive A*")
+    ax.set_ylabel("ADO / naive A*")
+    ax.set_title(f"{len(ev.missions)} random missions ({len(ev.failures)} failed)", fontsize=9)
+    ax.legend(fontsize=8, frameon=False)
     fig.tight_layout()
     return fig

@@ -7,6 +7,7 @@ Models under about 1B parameters rate poorly (they follow the format, not the me
 
 from __future__ import annotations
 
+import atexit
 import os
 import threading
 from collections.abc import Sequence
@@ -22,6 +23,17 @@ from bimnav.semantics.prompt import answer_schema, build_messages
 
 _MODELS: dict[tuple[str, int, int], Any] = {}  # loaded models, reused across calls
 _LOCK = threading.Lock()
+
+
+@atexit.register
+def _close_models() -> None:
+    """Free loaded models while the interpreter is still whole (llama.cpp's __del__ fails at shutdown)."""
+    with _LOCK:
+        for llm in _MODELS.values():
+            close = getattr(llm, "close", None)
+            if close is not None:
+                close()
+        _MODELS.clear()
 
 
 def _load_llama(path: Path, n_ctx: int, n_threads: int, seed: int) -> Any:

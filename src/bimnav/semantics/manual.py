@@ -22,7 +22,7 @@ import yaml
 
 from bimnav.errors import InputError
 from bimnav.scene import Family
-from bimnav.semantics.base import Rating
+from bimnav.semantics.base import AssessorWarning, Rating
 from bimnav.semantics.rules import fold_text
 
 
@@ -106,7 +106,7 @@ def match_manual(entries: dict[str, Rating], families: Sequence[Family], path: s
     if unmatched:
         warnings.warn(f"{Path(path).name}: {len(unmatched)} manual entr{'y' if len(unmatched) == 1 else 'ies'} "
                       f"match no family in the model: {', '.join(map(repr, unmatched[:5]))}",
-                      stacklevel=3)
+                      AssessorWarning, stacklevel=3)
     return out
 
 

@@ -152,17 +152,22 @@ class OpenAIAssessor:
                 last = exc
             if attempt < self.retries:
                 wait = self.backoff_s * 2 ** attempt
-                log.warning("LLM endpoint %s: %s; retrying in %.0f s", self.where, type(last).__name__, wait)
+                log.warning("LLM endpoint %s: %s; retrying in %.1f s", self.where, type(last).__name__, wait)
                 time.sleep(wait)
-        kind = "timed out" if isinstance(last, openai.APITimeoutError) else "could not be reached"
+        if isinstance(last, openai.APIStatusError):
+            kind, hint = f"kept failing with HTTP {last.status_code}", "see the server log or try again later"
+        elif isinstance(last, openai.APITimeoutError):
+            kind, hint = f"timed out ({self.timeout_s:g} s)", "raise --llm-timeout or use a smaller model"
+        else:
+            kind, hint = "could not be reached", "start the server or check --base-url"
         raise AssessorError(f"The LLM endpoint {self.where} {kind} after {self.retries + 1} attempt(s).",
-                            hint="start the server or check --base-url") from last
+                            hint=hint) from last
 
     def _response_format(self, fmt: str, keys: Sequence[str]) -> dict[str, Any] | None:
         if fmt == "json_schema":
             return {"type": "json_schema",
                     "json_schema": {"name": "danger_assessments", "strict": True,
-                                    "schema": answer_schema(keys, strict=True)}}
+                                    "schema": answer_schema(keys)}}
         if fmt == "json_object":
             return {"type": "json_object", "schema": answer_schema(keys)}
         return None

@@ -130,7 +130,8 @@ def _items_from_json(value: Any) -> list[_Item]:
             return _items_from_json(nd[key])
     if _pick(nd, _FAMILY_KEYS) is not None and _pick(nd, _DANGER_KEYS) is not None:
         item = _item_from_dict(value)
-        return [item] if item else []
+        if item is not None and to_danger(item.danger) is not None:
+            return [item]
     items = []  # a mapping family -> number | {danger, reason}
     for k, v in value.items():
         if isinstance(v, dict):

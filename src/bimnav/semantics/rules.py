@@ -45,6 +45,7 @@ class RuleMatch:
     term: str | None
     floor: float | None
     floor_category: str | None
+    by_class: bool = False
 
     @property
     def danger(self) -> float:
@@ -54,7 +55,8 @@ class RuleMatch:
     def reason(self) -> str:
         if self.category is None:
             return taxonomy().default_reason
-        return f"{self.category.reason.rstrip('.')} (rule '{self.category.id}', matched '{self.term}')."
+        what = f"IFC class {self.term}" if self.by_class else f"matched '{self.term}'"
+        return f"{self.category.reason.rstrip('.')} (rule '{self.category.id}', {what})."
 
 
 @dataclass(frozen=True)
@@ -182,21 +184,21 @@ def match_family(family: Family) -> RuleMatch:
     """
     tax = taxonomy()
     text = family_text(family)
-    hits: list[tuple[Category, str]] = []
+    hits: list[tuple[Category, str, bool]] = []
     for c in tax.categories:
         term = _keyword_hit(c, text)
         if term is not None:
-            hits.append((c, term))
+            hits.append((c, term, False))
     by_class = _class_category(family.ifc_class, tax)
     if by_class is not None:
-        hits.append((by_class, family.ifc_class or ""))
+        hits.append((by_class, family.ifc_class or "", True))
     if not hits:
         return RuleMatch(None, None, None, None)
-    # highest danger wins; ties keep table order (first listed = more specific)
-    best, term = max(hits, key=lambda h: h[0].danger)
-    floors = [(c.floor, c.id) for c, _ in hits if c.floor is not None]
-    floor, floor_cat = max(floors) if floors else (None, None)
-    return RuleMatch(best, term, floor, floor_cat)
+    # highest danger wins; ties keep table order (first listed = more specific), keywords before class
+    best, term, is_class = max(hits, key=lambda h: h[0].danger)
+    floors = [(c.floor, c.id) for c, _, _ in hits if c.floor is not None]
+    floor, floor_cat = max(floors, key=lambda f: f[0]) if floors else (None, None)
+    return RuleMatch(best, term, floor, floor_cat, is_class)
 
 
 def hazard_floor(family: Family) -> tuple[float, str] | None:

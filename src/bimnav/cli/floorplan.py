@@ -1,0 +1,73 @@
+"""``bimnav floorplan``: a storey of a model as floorplan.png, floorplan.npz and objects.json."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..grid import Grid
+from ..scene import Scene
+from .common import add_model_options, load_floorplan, progress_printer
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("floorplan", help="cut a storey at robot height and write its picture, grid and object table",
+                       description="Rasterise one storey of a model at the robot's height band and write "
+                                   "floorplan.png, floorplan.npz and objects.json into --out.")
+    p.add_argument("model", help="model file: .ifc, .json scene, ROS map .yaml, .gltf/.glb/.obj")
+    p.add_argument("--out", required=True, help="output folder")
+    add_model_options(p)
+    p.set_defaults(func=run)
+
+
+def object_table(scene: Scene, grid: Grid) -> list[dict[str, Any]]:
+    """The objects as JSON records: identity, role, the door state used and the cells each labels."""
+    counts = np.bincount(grid.labels[grid.labels >= 0].ravel(), minlength=len(scene.objects))
+    closed = set(grid.metadata.get("closed_door_ids", []))
+    rows = []
+    for o in scene.objects:
+        row = {k: v for k, v in o.summary().items() if k not in ("danger",)}
+        if o.role == "door":
+            row["state"] = "closed" if o.id in closed else "open"
+        row["tags"] = list(o.tags)
+        row["cells"] = int(counts[o.id]) if o.id < len(counts) else 0
+        rows.append(row)
+    return rows
+
+
+def write_floorplan(out: str | Path, scene: Scene, grid: Grid, title: str) -> dict[str, Path]:
+    """Write floorplan.png, floorplan.npz and objects.json atomically into ``out``."""
+    from ..report.figures import floorplan_figure, save
+    from ..report.files import atomic_path, ensure_dir, write_json
+
+    folder = ensure_dir(out)
+    npz = folder / "floorplan.npz"
+    with atomic_path(npz) as tmp, open(tmp, "wb") as fh:
+        np.savez_compressed(fh, walkable=grid.walkable, labels=grid.labels,
+                            resolution=np.float64(grid.resolution), origin=np.asarray(grid.origin, dtype=np.float64),
+                            storey=np.str_(grid.storey or ""), floor_z=np.float64(grid.metadata.get("floor_z", 0.0)),
+                            band=np.asarray(grid.metadata.get("band", [np.nan, np.nan]), dtype=np.float64))
+    objects = write_json(folder / "objects.json", object_table(scene, grid))
+    png = save(floorplan_figure(grid, title), folder / "floorplan.png")
+    return {"png": png, "npz": npz, "objects": objects}
+
+
+def run(args: argparse.Namespace) -> int:
+    say = progress_printer(args.quiet)
+    scene, grid = load_floorplan(args, say)
+    where = f"storey {grid.storey!r}" if grid.storey else "the whole model"
+    if grid.storey and args.storey is None:
+        where += " (the lowest storey with walkable space; choose another with --storey)"
+    lo, hi = grid.metadata.get("band", (float("nan"), float("nan")))
+    title = (f"{Path(args.model).name} · {grid.storey or 'all'} · {grid.resolution:g} m cells · "
+             f"band {lo:.2f}–{hi:.2f} m")
+    files = write_floorplan(args.out, scene, grid, title)
+    rows, cols = grid.shape
+    print(f"{where}: {rows} x {cols} cells at {grid.resolution:g} m, "
+          f"{int(grid.walkable.sum()) * grid.resolution ** 2:.1f} m² walkable, "
+          f"{len(grid.metadata.get('blocking_ids', []))} obstacles")
+    print("wrote " + ", ".join(str(p) for p in files.values()))
+    return 0

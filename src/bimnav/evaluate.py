@@ -1,0 +1,171 @@
+"""Random missions on any model: how much a safe planner gains over naive A*, and what it costs."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy import ndimage
+
+from .compare import VARIANTS, Variant, ratios, run_variants
+from .errors import BimnavError, StoreyError
+from .fields import FieldParams
+from .floorplan.inflate import clearance_map
+from .floorplan.rasterize import rasterize
+from .grid import Grid
+from .pipeline import SearchParams
+from .scene import SceneObject
+
+
+@dataclass
+class Evaluation:
+    """Per-mission rows and their distribution per safe planner."""
+
+    missions: list[dict[str, Any]]
+    failures: list[dict[str, Any]]
+    planners: dict[str, dict[str, Any]] = field(default_factory=dict)
+    baseline: dict[str, Any] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON form: ``missions`` and ``failures`` are counts; the rows are under ``mission_results``
+        and ``failure_details``."""
+        return {"missions": len(self.missions), "failures": len(self.failures), "planners": self.planners,
+                "baseline": {"planner": "astar", **self.baseline},
+                "mission_results": self.missions, "failure_details": self.failures}
+
+
+def _space_footprint(obj: SceneObject):
+    if obj.footprint is not None:
+        return obj.footprint
+    if obj.mesh is not None:
+        from .floorplan.section import plan_footprint
+
+        return plan_footprint(obj.mesh)
+    return None
+
+
+def region_masks(grid: Grid, spaces: Sequence[SceneObject], traversable: np.ndarray) -> list[tuple[str, np.ndarray]]:
+    """Traversable cells of each space (by name), largest first; without spaces, the connected regions."""
+    out = []
+    for s in spaces:
+        geom = _space_footprint(s)
+        if geom is None or geom.is_empty:
+            continue
+        mask = rasterize(geom, grid.origin, grid.shape, grid.resolution) & traversable
+        if mask.sum() >= 4:
+            out.append((s.name or s.family, mask))
+    if len(out) < 2:
+        labels, n = ndimage.label(traversable, structure=np.ones((3, 3), bool))
+        if n == 0:
+            raise StoreyError("the floor plan has no cell a robot of this radius can stand on")
+        sizes = ndimage.sum(traversable, labels, range(1, n + 1))
+        biggest = int(np.argmax(sizes)) + 1
+        out = [("free floor", labels == biggest)]
+    return sorted(out, key=lambda kv: -int(kv[1].sum()))
+
+
+def sample_missions(grid: Grid, regions: list[tuple[str, np.ndarray]], traversable: np.ndarray, n: int,
+                    seed: int, min_distance_m: float = 1.0) -> list[dict[str, Any]]:
+    """``n`` seeded start/goal pairs on traversable cells, in different regions when there are several,
+    connected to each other, at least ``min_distance_m`` apart."""
+    rng = np.random.default_rng(seed)
+    components, _ = ndimage.label(traversable, structure=np.ones((3, 3), bool))
+    cells = [np.argwhere(mask) for _, mask in regions]
+    missions: list[dict[str, Any]] = []
+    tries = 0
+    while len(missions) < n and tries < 200 * n:
+        tries += 1
+        if len(regions) > 1:
+            a, b = rng.choice(len(regions), size=2, replace=False)
+        else:
+            a = b = 0
+        s = cells[a][rng.integers(len(cells[a]))]
+        g = cells[b][rng.integers(len(cells[b]))]
+        if components[tuple(s)] != components[tuple(g)]:
+            continue
+        if np.hypot(*(s - g)) * grid.resolution < min_distance_m:
+            continue
+        sx, sy = grid.cell_to_world(s)
+        gx, gy = grid.cell_to_world(g)
+        missions.append({"start": [round(float(sx), 3), round(float(sy), 3)],
+                         "goal": [round(float(gx), 3), round(float(gy), 3)],
+                         "from": regions[a][0], "to": regions[b][0]})
+    return missions
+
+
+def _distribution(values: Sequence[float]) -> dict[str, float | None]:
+    v = np.asarray([x for x in values if np.isfinite(x)], dtype=float)
+    if v.size == 0:
+        return {"median": None, "p10": None, "p90": None}
+    return {"median": round(float(np.median(v)), 4), "p10": round(float(np.percentile(v, 10)), 4),
+            "p90": round(float(np.percentile(v, 90)), 4)}
+
+
+def evaluate(grid: Grid, spaces: Sequence[SceneObject], *, missions: int = 20, seed: int = 0,
+             variants: Sequence[Variant] = (VARIANTS["mha_smooth"], VARIANTS["mha_danger"]),
+             dangers: dict[str, float] | None = None, robot_radius: float = 0.2,
+             field_params: FieldParams = FieldParams(), search_params: SearchParams = SearchParams(),
+             progress: Callable[[str], None] | None = None) -> Evaluation:
+    """Plan ``missions`` random missions with naive A* and each safe variant; summarise the ratios.
+
+    Returns
+    -------
+    Evaluation
+        ``planners[name]`` has ``length_ratio`` and ``ado_ratio`` (each ``median``, ``p10``,
+        ``p90`` over the missions), ``min_clearance_gain_m``, ``time_s`` and ``failures``.
+    """
+    traversable = clearance_map(grid.walkable, grid.resolution) > robot_radius
+    regions = region_masks(grid, spaces, traversable)
+    chosen = sample_missions(grid, regions, traversable, missions, seed)
+    wanted = [VARIANTS["astar"], *[v for v in variants if v.name != "astar"]]
+    rows: list[dict[str, Any]] = []
+    failures: list[dict[str, Any]] = []
+    for k, m in enumerate(chosen):
+        if progress:
+            progress(f"mission {k + 1}/{len(chosen)}: {m['from']} -> {m['to']}")
+        t0 = time.perf_counter()
+        try:
+            plans = run_variants(grid, tuple(m["start"]), tuple(m["goal"]), wanted, dangers=dangers,
+                                 robot_radius=robot_radius, field_params=field_params, search_params=search_params)
+        except BimnavError as exc:
+            failures.append({**m, "error": str(exc)})
+            continue
+        row = {**m, "time_s": round(time.perf_counter() - t0, 4), "results": {}}
+        for p in plans:
+            row["results"][p.planner] = {"path_length_m": round(p.metrics["path_length_m"], 4),
+                                         "ado_m": round(p.metrics["ado_m"], 4),
+                                         "min_clearance_m": round(p.metrics["min_clearance_m"], 4),
+                                         "time_s": round(p.metrics["time_s"], 4),
+                                         **({k2: round(v2, 4) for k2, v2 in ratios(p, plans[0]).items()}
+                                            if p is not plans[0] else {})}
+        rows.append(row)
+    summary: dict[str, dict[str, Any]] = {}
+    for v in wanted[1:]:
+        rs = [r["results"][v.name] for r in rows]
+        summary[v.name] = {
+            "label": v.label,
+            "length_ratio": _distribution([r["length_ratio"] for r in rs]),
+            "ado_ratio": _distribution([r["ado_ratio"] for r in rs]),
+            "min_clearance_gain_m": _distribution([r["min_clearance_gain_m"] for r in rs]),
+            "time_s": _distribution([r["time_s"] for r in rs]),
+        }
+    return Evaluation(missions=rows, failures=failures, planners=summary,
+                      baseline={"time_s": _distribution([r["results"]["astar"]["time_s"] for r in rows])})
+
+
+def evaluation_table(ev: Evaluation) -> str:
+    """Plain-text distribution table (median [p10, p90])."""
+    def fmt(d):
+        return "n/a" if d["median"] is None else f"{d['median']:.3f} [{d['p10']:.3f}, {d['p90']:.3f}]"
+
+    head = f"{'Planner':<24} {'length ratio':>24} {'ADO ratio':>24} {'min-clearance gain (m)':>26}"
+    lines = [head, "-" * len(head)]
+    for name, s in ev.planners.items():
+        lines.append(f"{s['label']:<24} {fmt(s['length_ratio']):>24} {fmt(s['ado_ratio']):>24} "
+                     f"{fmt(s['min_clearance_gain_m']):>26}")
+    lines.append(f"{len(ev.missions)} missions planned, {len(ev.failures)} failed; values are median [p10, p90] "
+                 "over missions, ratios against naive A*")
+    return "\n".join(lines)

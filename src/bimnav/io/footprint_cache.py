@@ -1,0 +1,101 @@
+"""On-disk cache of band footprints, so cutting the same meshes at the same height is done once.
+
+Cutting detailed furniture meshes at robot height takes a good part of a floor plan's time,
+and every CLI run starts afresh. Entries are keyed by the SHA-256 of the meshes' bytes and the
+band, stored as WKB beside the IFC geometry cache (``.../bimnav/footprints``, or
+``$BIMNAV_CACHE_DIR/footprints``) and written atomically.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+from ..scene import Mesh
+from .ifc_cache import CACHE_ENV
+
+FORMAT_VERSION = 1
+
+
+def footprint_dir() -> Path:
+    root = os.environ.get(CACHE_ENV)
+    if root:
+        return Path(root) / "footprints"
+    import platformdirs
+
+    return Path(platformdirs.user_cache_dir("bimnav")) / "footprints"
+
+
+def _key(meshes: Sequence[Mesh], tag: str) -> str:
+    digest = hashlib.sha256(f"{FORMAT_VERSION}|{tag}|".encode())
+    for m in meshes:
+        digest.update(np.ascontiguousarray(m.vertices, dtype=np.float64).tobytes())
+        digest.update(np.ascontiguousarray(m.faces, dtype=np.int64).tobytes())
+        digest.update(b"|")
+    return digest.hexdigest()[:32]
+
+
+def cached_footprints(meshes: Sequence[Mesh], tag: str, compute: Callable[[Mesh], object]) -> list:
+    """``[compute(m) for m in meshes]``, read from / written to the cache under ``tag`` (e.g. the band).
+
+    Examples
+    --------
+    >>> import trimesh, tempfile, os
+    >>> os.environ["BIMNAV_CACHE_DIR"] = tempfile.mkdtemp()
+    >>> box = trimesh.creation.box(extents=(1, 1, 1))
+    >>> calls = []
+    >>> f = lambda m: calls.append(1) or shapely.box(0, 0, 1, 1)
+    >>> _ = cached_footprints([Mesh(box.vertices, box.faces)], "band", f)
+    >>> cached_footprints([Mesh(box.vertices, box.faces)], "band", f)[0].area, len(calls)
+    (1.0, 1)
+    """
+    if not meshes:
+        return []
+    path = footprint_dir() / f"{_key(meshes, tag)}.npz"
+    found = _read(path, len(meshes))
+    if found is not None:
+        return found
+    out = [compute(m) for m in meshes]
+    _write(path, out)
+    return out
+
+
+def _read(path: Path, count: int) -> list | None:
+    if not path.is_file():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            buffer, ends = data["wkb"], data["ends"]
+    except (OSError, ValueError, KeyError, EOFError):
+        return None
+    if len(ends) != count or (count and ends[-1] != len(buffer)):
+        return None
+    starts = np.concatenate([[0], ends[:-1]])
+    raw = buffer.tobytes()
+    try:
+        return [shapely.from_wkb(raw[a:b]) if b > a else None for a, b in zip(starts, ends, strict=True)]
+    except shapely.errors.GEOSException:
+        return None
+
+
+def _write(path: Path, geoms: list) -> None:
+    blobs = [shapely.to_wkb(g) if g is not None else b"" for g in geoms]
+    ends = np.cumsum([len(b) for b in blobs]).astype(np.int64)
+    buffer = np.frombuffer(b"".join(blobs), dtype=np.uint8)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".part", dir=path.parent)
+    except OSError:
+        return  # an unwritable cache only costs time
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, wkb=buffer, ends=ends)
+        os.replace(tmp, path)
+    except OSError:
+        Path(tmp).unlink(missing_ok=True)
