@@ -99,7 +99,7 @@ def lone_object_grid(danger: float, resolution: float = 0.1) -> Grid:
 
 def test_danger_mask_is_the_scaled_potential_as_nav2_reads_it(tmp_path):
     grid = lone_object_grid(0.9)
-    params = FieldParams(k_rep=2.0, decay_m=0.5)
+    params = FieldParams(k_rep=2.0, decay_m=0.5, smoothing_sigma_m=0.0)
     coeffs = object_coefficients(grid, {"Thing": 0.9})
     files = export_floor(tmp_path, grid, {"Thing": 0.9}, params)
     meta, mask = load_map(files["mask_yaml"])

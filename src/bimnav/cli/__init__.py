@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from ..errors import BimnavError
@@ -16,13 +17,38 @@ from ..errors import BimnavError
 COMMANDS = ("demo", "plan", "compare", "assess", "storeys", "floorplan", "evaluate", "export")
 
 
+POINT_OPTIONS = ("--start", "--goal")
+_NEGATIVE_POINT = re.compile(r"-\s*[\d.]+(e-?\d+)?\s*,\s*-?\s*[\d.]+(e-?\d+)?", re.IGNORECASE)
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line (plus exit code 2), like every other error."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"bimnav: error: {message} (see '{self.prog} --help')\n")
+
+
+def join_negative_points(argv: list[str]) -> list[str]:
+    """``--start -3.5,2`` -> ``--start=-3.5,2``: argparse would take ``-3.5,2`` for an option."""
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        if argv[i] in POINT_OPTIONS and i + 1 < len(argv) and _NEGATIVE_POINT.fullmatch(argv[i + 1]):
+            out.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+        else:
+            out.append(argv[i])
+            i += 1
+    return out
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="bimnav",
         description="Safe, explainable robot paths from building models.",
     )
     parser.add_argument("--version", action="version", version=f"bimnav {_version()}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     for name in COMMANDS:
         try:
             module = importlib.import_module(f"{__name__}.{name}")
@@ -48,7 +74,7 @@ def _version() -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(join_negative_points(list(sys.argv[1:] if argv is None else argv)))
     except SystemExit as exc:  # argparse already printed its message
         return int(exc.code or 0)
     if not getattr(args, "func", None):

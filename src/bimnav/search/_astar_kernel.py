@@ -1,77 +1,85 @@
-"""The compiled A* loop shared by :func:`astar` and :func:`cost_astar`."""
+"""The compiled A* loop shared by :func:`astar` and :func:`cost_astar`.
+
+Besides the heap, the kernel keeps a LIFO stack of states whose f equals the f of
+the state being expanded. With a consistent heuristic nothing open can have a
+smaller f, so those states may be expanded straight away, skipping a heap push and
+pop each; popping the deepest first is the larger-g tie-break. In pyastar2d's
+integer cost model most successors qualify, which makes this the main speed-up
+there.
+"""
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
-from . import _heap
-from ._grid8 import CLOCK_EVERY, MAX_EXPANSIONS, NO_PATH, OK, TIME_BUDGET, heuristic, neighbour_offsets, now, walk_back
+from ._grid8 import NEED_ROOM, NO_PATH, OK, PAUSED, ROOM, heuristic, neighbour_offsets
+from ._heap import CELL_MASK, order_key, pop, push, tie_item
 
 
 @njit(cache=True)
-def astar_kernel(
+def astar_run(
     free,
     width,
-    start,
     goal,
     diagonal_cost,
     heuristic_kind,
     allow_corner_cutting,
     multiplier,
     use_multiplier,
-    max_expansions,
-    time_budget_s,
+    g,
+    parent,
+    closed,
+    heaps,
+    size,
+    stack,
+    depth,
+    expansions,
+    stop_at,
 ):  # pragma: no cover - compiled
-    """A* over a padded, flattened walkable mask.
+    """Run A* on prepared state until it ends or needs the driver.
 
-    The step into cell ``t`` costs 1 (orthogonal) or ``diagonal_cost``, times
-    ``multiplier[t]`` when ``use_multiplier``. ``time_budget_s <= 0`` means no budget;
-    the clock is read every ``CLOCK_EVERY`` expansions, starting when the kernel starts.
+    ``free`` is the padded, flattened walkable mask (width ``width``); ``g``,
+    ``parent``, ``closed`` are per-cell state, ``heaps[0, :size]`` the open heap and
+    ``stack[:depth]`` the equal-f stack (the start goes there first). A step into
+    cell ``t`` costs 1 or ``diagonal_cost``, times ``multiplier[t]`` if
+    ``use_multiplier``.
 
-    Returns ``(status, cost, expansions, path)`` with the path as flat indices.
+    Returns ``(status, size, depth, expansions)``: ``OK`` (goal reached), ``NO_PATH``
+    (open list empty), ``NEED_ROOM`` (grow ``heaps`` or ``stack`` and call again) or
+    ``PAUSED`` (``expansions`` reached ``stop_at``; call again to go on).
     """
-    n = free.size
-    g = np.full(n, np.inf)
-    parent = np.full(n, -1, np.int32)
-    closed = np.zeros(n, np.bool_)
-    capacity = 4096
-    keys = np.empty(capacity, np.float64)
-    ties = np.empty(capacity, np.float32)
-    items = np.empty(capacity, np.int32)
     step, vertical, horizontal = neighbour_offsets(width)
+    dr = step // width  # row change of each neighbour (exact: |dc| <= 1 < width)
+    dr = (step + 1) // width if False else (step - (step % width + width) % width + width) // width - 1
     goal_row = goal // width
     goal_col = goal - goal_row * width
-    deadline = now() + time_budget_s if time_budget_s > 0 else np.inf
-
-    g[start] = 0.0
-    start_row = start // width
-    h0 = heuristic(heuristic_kind, start_row, start - start_row * width, goal_row, goal_col, diagonal_cost)
-    size = _heap.push(keys, ties, items, 0, h0, np.float32(0.0), np.int32(start))
-    expansions = 0
-    status = NO_PATH
-    while size > 0:
-        s = items[0]
-        size = _heap.pop(keys, ties, items, size)
+    heap_capacity = heaps.shape[1]
+    stack_capacity = stack.shape[0]
+    while size > 0 or depth > 0:
+        if size + ROOM > heap_capacity or depth + ROOM > stack_capacity:
+            return NEED_ROOM, size, depth, expansions
+        if depth > 0:
+            depth -= 1
+            s = stack[depth]
+        else:
+            s = heaps[0, 0, 1] & CELL_MASK
+            size = pop(heaps, 0, size)
         if closed[s]:
             continue
         if s == goal:
-            status = OK
-            break
-        if expansions >= max_expansions:
-            status = MAX_EXPANSIONS
-            break
-        if deadline < np.inf and expansions % CLOCK_EVERY == 0 and now() > deadline:
-            status = TIME_BUDGET
-            break
+            return OK, size, depth, expansions
+        if expansions >= stop_at:
+            stack[depth] = s  # put it back on top: it is still the best open state
+            return PAUSED, size, depth + 1, expansions
         closed[s] = True
         expansions += 1
         row = s // width
         col = s - row * width
         gs = g[s]
+        fs = gs + heuristic(heuristic_kind, row, col, goal_row, goal_col, diagonal_cost)
         for k in range(8):
             t = s + step[k]
-            if not free[t] or closed[t]:
+            if not free[t]:
                 continue
             if k < 4:
                 cost = 1.0
@@ -85,13 +93,13 @@ def astar_kernel(
             if candidate < g[t]:
                 g[t] = candidate
                 parent[t] = s
-                t_row = t // width
-                h = heuristic(heuristic_kind, t_row, t - t_row * width, goal_row, goal_col, diagonal_cost)
-                if size == keys.shape[0]:
-                    keys = _heap.grown(keys, size)
-                    ties = _heap.grown(ties, size)
-                    items = _heap.grown(items, size)
-                size = _heap.push(keys, ties, items, size, candidate + h, np.float32(-candidate), np.int32(t))
-    if status == OK:
-        return status, g[goal], expansions, walk_back(parent, start, goal)
-    return status, np.inf, expansions, np.zeros(0, np.int64)
+                t_row = row + (1 if k == 1 or k >= 6 else (-1 if k == 0 or k == 4 or k == 5 else 0))
+                f = candidate + heuristic(
+                    heuristic_kind, t_row, col + (t - s) - (t_row - row) * width, goal_row, goal_col, diagonal_cost
+                )
+                if f <= fs:
+                    stack[depth] = t
+                    depth += 1
+                else:
+                    size = push(heaps, 0, size, order_key(f), tie_item(candidate, t))
+    return NO_PATH, size, depth, expansions

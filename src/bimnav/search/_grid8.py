@@ -9,10 +9,9 @@ Neighbours 0-3 are the orthogonal ones, 4-7 the diagonal ones; a diagonal step
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
-from numba import njit, objmode
+from numba import njit
 
 from .. import _jit  # noqa: F401  (numba cache directory, before any @njit)
 
@@ -20,12 +19,13 @@ from .. import _jit  # noqa: F401  (numba cache directory, before any @njit)
 EUCLIDEAN, OCTILE, CHEBYSHEV, ZERO = 0, 1, 2, 3
 HEURISTICS = {"euclidean": EUCLIDEAN, "octile": OCTILE, "chebyshev": CHEBYSHEV, "zero": ZERO}
 
-# status codes returned by the kernels
+# outcomes, as SearchResult.status names them (index = code)
 OK, NO_PATH, MAX_EXPANSIONS, TIME_BUDGET = 0, 1, 2, 3
 STATUS_NAMES = ("ok", "no_path", "max_expansions", "time_budget")
-
-# how many expansions run between two looks at the clock
-CLOCK_EVERY = 1024
+# a kernel returning one of these wants the driver to act and call it again
+NEED_ROOM, PAUSED = 10, 11
+# free heap/stack slots a kernel needs before it expands a state (one per neighbour)
+ROOM = 9
 
 @njit(cache=True)
 def neighbour_offsets(width):  # pragma: no cover - compiled
@@ -50,14 +50,6 @@ def heuristic(kind, row, col, goal_row, goal_col, diagonal_cost):  # pragma: no 
     if kind == CHEBYSHEV:
         return max(dr, dc)
     return 0.0
-
-
-@njit(cache=True)
-def now():  # pragma: no cover - compiled
-    """``time.perf_counter()`` from inside a kernel (numba has no clock of its own)."""
-    with objmode(t="float64"):
-        t = time.perf_counter()
-    return t
 
 
 @njit(cache=True)

@@ -1,87 +1,125 @@
-"""A binary min-heap in preallocated numpy arrays, for the numba kernels.
+"""Binary min-heaps of packed int64 pairs, for the numba kernels.
 
-Entries are ``(key, tie, payload)``, ordered by ``key`` then ``tie`` (both
-ascending); the kernels store ``tie = -g`` so that among equal keys the state with
-the larger g comes out first. Nothing is ever decreased or removed in place: a
-kernel pushes a fresh entry when a state improves and skips the outdated ones when
-they surface ("lazy deletion"). The payload is the flat cell index (int32), or for
-MHA* that index with a version number in the upper 32 bits (int64).
+A heap array has shape ``(queues, capacity, 2)``; entry ``[q, i]`` is ``(key, item)``:
 
-The functions work on one heap given as three equally long 1-D arrays plus its
-size; the caller grows the arrays (:func:`grown`) before they fill up.
+* ``key`` - the priority (a float64) mapped to an int64 with the same order
+  (:func:`order_key`), so comparisons are integer compares;
+* ``item`` - ``(tie << 32) | cell`` where ``tie`` orders equal keys by *larger* g
+  first (:func:`tie_item`) and ``cell`` is the flat cell index (< 2**31).
+
+Entries are ordered by ``(key, item)``. Nothing is decreased or removed in place:
+a kernel pushes a fresh entry when a state improves and skips outdated ones when
+they reach the top ("lazy deletion"). The kernels never grow a heap themselves:
+they return when fewer than 8 free slots remain and the Python driver doubles the
+capacity (:func:`grown`). Rebinding arrays inside a numba loop stops LLVM from
+keeping their data pointers in registers and made the loop 3-4x slower.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.extending import intrinsic
 
 from .. import _jit  # noqa: F401  (numba cache directory, before any @njit)
 
+CELL_MASK = (1 << 32) - 1
+_MAGNITUDE = (1 << 63) - 1
+
+
+@intrinsic
+def _float64_bits(typingctx, x):  # pragma: no cover - compiled
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], context.get_value_type(types.int64))
+
+    return types.int64(types.float64), codegen
+
+
+@intrinsic
+def _float32_bits(typingctx, x):  # pragma: no cover - compiled
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], context.get_value_type(types.int32))
+
+    return types.int32(types.float32), codegen
+
 
 @njit(cache=True, inline="always")
-def _before(key_a: float, tie_a: float, key_b: float, tie_b: float) -> bool:
-    return key_a < key_b or (key_a == key_b and tie_a < tie_b)
+def order_key(x):  # pragma: no cover - compiled
+    """An int64 that sorts like the float64 ``x`` (negative values included)."""
+    bits = _float64_bits(x)
+    return bits ^ ((bits >> 63) & _MAGNITUDE)
 
 
-@njit(cache=True)
-def push(keys, ties, payload, size, key, tie, item):  # pragma: no cover - compiled
-    """Insert one entry (capacity must allow it); return the new size."""
+@njit(cache=True, inline="always")
+def tie_item(g, cell):  # pragma: no cover - compiled
+    """The item word for ``cell`` reached with cost ``g >= 0``: larger g sorts first."""
+    return (np.int64(0x7FFFFFFF - _float32_bits(np.float32(g))) << 32) | cell
+
+
+@njit(cache=True, inline="always")
+def _before(key_a, item_a, key_b, item_b):  # pragma: no cover - compiled
+    # bitwise, not short-circuit: no hard-to-predict branch when keys tie often
+    return (key_a < key_b) | ((key_a == key_b) & (item_a < item_b))
+
+
+@njit(cache=True, inline="always")
+def push(heaps, q, size, key, item):  # pragma: no cover - compiled
+    """Insert ``(key, item)`` into heap ``q`` holding ``size`` entries; return the new size."""
     i = size
     while i > 0:
         parent = (i - 1) >> 1
-        if not _before(key, tie, keys[parent], ties[parent]):
+        if not _before(key, item, heaps[q, parent, 0], heaps[q, parent, 1]):
             break
-        keys[i] = keys[parent]
-        ties[i] = ties[parent]
-        payload[i] = payload[parent]
+        heaps[q, i, 0] = heaps[q, parent, 0]
+        heaps[q, i, 1] = heaps[q, parent, 1]
         i = parent
-    keys[i] = key
-    ties[i] = tie
-    payload[i] = item
+    heaps[q, i, 0] = key
+    heaps[q, i, 1] = item
     return size + 1
 
 
-@njit(cache=True)
-def pop(keys, ties, payload, size):  # pragma: no cover - compiled
-    """Remove the top entry (read it first from index 0); return the new size."""
+@njit(cache=True, inline="always")
+def pop(heaps, q, size):  # pragma: no cover - compiled
+    """Remove the top of heap ``q`` (read it first at ``[q, 0]``); return the new size.
+
+    Floyd's variant: walk the hole down to a leaf along the smaller children, then
+    sift the former last entry up from there (fewer comparisons than the textbook
+    sift-down, as in libstdc++'s ``pop_heap``).
+    """
     size -= 1
     if size <= 0:
         return 0
-    key = keys[size]
-    tie = ties[size]
-    item = payload[size]
+    key = heaps[q, size, 0]
+    item = heaps[q, size, 1]
     i = 0
     while True:
         child = 2 * i + 1
         if child >= size:
             break
-        right = child + 1
-        if right < size and _before(keys[right], ties[right], keys[child], ties[child]):
-            child = right
-        if not _before(keys[child], ties[child], key, tie):
-            break
-        keys[i] = keys[child]
-        ties[i] = ties[child]
-        payload[i] = payload[child]
+        if child + 1 < size and _before(heaps[q, child + 1, 0], heaps[q, child + 1, 1], heaps[q, child, 0], heaps[q, child, 1]):
+            child += 1
+        heaps[q, i, 0] = heaps[q, child, 0]
+        heaps[q, i, 1] = heaps[q, child, 1]
         i = child
-    keys[i] = key
-    ties[i] = tie
-    payload[i] = item
+    while i > 0:
+        parent = (i - 1) >> 1
+        if not _before(key, item, heaps[q, parent, 0], heaps[q, parent, 1]):
+            break
+        heaps[q, i, 0] = heaps[q, parent, 0]
+        heaps[q, i, 1] = heaps[q, parent, 1]
+        i = parent
+    heaps[q, i, 0] = key
+    heaps[q, i, 1] = item
     return size
 
 
-@njit(cache=True)
-def grown(array, size):  # pragma: no cover - compiled
-    """A copy of the 1-D ``array`` with twice the capacity and the first ``size`` items."""
-    bigger = np.empty(2 * array.shape[0], array.dtype)
-    bigger[:size] = array[:size]
-    return bigger
+def new_heaps(queues: int, capacity: int) -> np.ndarray:
+    """Empty heap storage for ``queues`` heaps of ``capacity`` entries each."""
+    return np.empty((queues, capacity, 2), dtype=np.int64)
 
 
-@njit(cache=True)
-def grown_rows(array):  # pragma: no cover - compiled
-    """A copy of the 2-D ``array`` (one heap per row) with twice as many columns."""
-    bigger = np.empty((array.shape[0], 2 * array.shape[1]), array.dtype)
-    bigger[:, : array.shape[1]] = array
+def grown(heaps: np.ndarray) -> np.ndarray:
+    """A copy of ``heaps`` with twice the capacity per queue."""
+    bigger = new_heaps(heaps.shape[0], 2 * heaps.shape[1])
+    bigger[:, : heaps.shape[1]] = heaps
     return bigger
