@@ -100,8 +100,11 @@ def test_max_expansions_is_respected(variant):
 @pytest.mark.parametrize("variant", VARIANTS)
 def test_time_budget_stops_a_long_search(variant):
     free = np.ones((300, 300), bool)
-    r = mhastar(free, (0, 0), (299, 299), [np.full(free.shape, 1e6)], 1.0, 1.0, variant=variant, time_budget_s=1e-9)
-    assert r.status == "time_budget" and not r.found
+    guide = [np.full(free.shape, 1e6)]  # never within w2 of the anchor: the anchor (Dijkstra here) does all the work
+    full = mhastar(free, (0, 0), (299, 299), guide, 1.0, 1.0, variant=variant, anchor_heuristic="zero")
+    r = mhastar(free, (0, 0), (299, 299), guide, 1.0, 1.0, variant=variant, anchor_heuristic="zero", time_budget_s=1e-9)
+    assert full.found and full.expansions > 80_000
+    assert r.status == "time_budget" and not r.found and r.expansions < full.expansions
 
 
 def test_start_equals_goal():

@@ -252,6 +252,8 @@ def test_unknown_assessor_and_bad_families():
     with pytest.raises(InputError, match="Family records"):
         assess(["Chair"])
     assert assess([]) == []
+    with pytest.raises(InputError, match="Unknown assessor option 'base_ur'"):
+        assess(FAMS, "openai", base_ur="http://127.0.0.1:1/v1")
 
 
 def test_messages_are_deterministic():

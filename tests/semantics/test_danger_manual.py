@@ -79,7 +79,8 @@ def test_given_danger_is_kept_unless_overridden(tmp_path):
     # a value set in the model file is the user's decision: kept, but the reason flags the floor
     assert d["Grinder"].danger == 0.3 and not d["Grinder"].floor_applied and "floor" in d["Grinder"].reason
     path = write(tmp_path, "o.yaml", "Chair: 0.6\n")
-    d = {x.family: x for x in assess(fams, overrides=path)}
+    with pytest.warns(AssessorWarning, match="'Grinder'"):
+        d = {x.family: x for x in assess(fams, overrides=path)}
     assert d["Chair"].danger == 0.6 and d["Chair"].source == "manual (override)"
 
 

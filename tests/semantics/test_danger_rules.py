@@ -224,3 +224,14 @@ def test_3rooms_heater_and_person_are_hazards(shared_ifc):
     assert dangers["Man Standing with Turban"].danger >= 0.8
     assert dangers["Neufert Retail Dining Chair"].danger == 0.5
     assert dangers["Aussenwand"].danger == 0.2
+
+
+def test_descriptions_cannot_refile_structure_as_furniture_but_can_raise_hazards():
+    from bimnav.scene import Family
+    from bimnav.semantics import rate_by_rules
+
+    wall = Family("Basic Wall:Interior Partition", "IfcWall", 1, ["Basic Wall:Interior Partition:P10"],
+                  ["partition between Lab 102 and Storage 104"], {}, [], [])
+    assert rate_by_rules(wall).danger == 0.2
+    hot = Family("Basic Wall:Interior Partition", "IfcWall", 1, [], ["wall with an exposed electrical panel"], {}, [], [])
+    assert rate_by_rules(hot).danger >= 0.8

@@ -45,11 +45,12 @@ def run(args: argparse.Namespace) -> int:
     chosen = plans[-1]
     mission = {"model": str(args.model), "start": list(args.start), "goal": list(args.goal),
                "robot_radius_m": args.robot_radius}
-    files = write_outputs(args.out, grid, plans, chosen, families, mission, reproducible=args.reproducible)
-    if args.export:
+    files = {}
+    if args.export:  # before the report, so a failed export leaves no complete-looking report behind
         from .export import export_mission
 
         files.update(export_mission(args.out, grid, chosen, families, dangers))
+    files.update(write_outputs(args.out, grid, plans, chosen, families, mission, reproducible=args.reproducible))
     if args.json:
         print(files["report"].read_text(encoding="utf-8"), end="")
         return 0

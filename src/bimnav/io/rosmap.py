@@ -19,7 +19,7 @@ import yaml
 from PIL import Image, UnidentifiedImageError
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from ..errors import InputError, ResourceLimitError, UnsupportedFormatError
+from ..errors import InputError, ResourceLimitError, StoreyError, UnsupportedFormatError
 from ..floorplan.rasterize import MAX_CELLS
 from ..grid import NO_OBJECT, Grid
 from ..scene import Scene, SceneObject
@@ -91,6 +91,9 @@ def load_rosmap(path: str | Path, **_: Any) -> Scene:
     except (UnidentifiedImageError, OSError, SyntaxError) as exc:
         raise InputError(f"cannot read map image {meta.image!r}: {exc}") from None
     free, occupied = occupancy_classes(pixels, meta)
+    if not free.any():
+        raise StoreyError(f"{p.name} has no walkable (free) cell",
+                          "check negate, free_thresh and occupied_thresh against the image")
     obstacle = SceneObject(id=0, family="Occupied (map)", role="obstacle", name="map obstacles",
                            description=f"occupied cells of {p.name}")
     labels = np.where(occupied, 0, NO_OBJECT).astype(np.int32)

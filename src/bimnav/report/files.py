@@ -36,7 +36,11 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     os.close(fd)
     try:
         yield Path(tmp)
-        os.replace(tmp, target)
+        try:
+            os.replace(tmp, target)
+        except OSError as exc:
+            raise OutputError(f"cannot write {target}: {exc.strerror or exc}",
+                              "remove what is in the way or choose another --out") from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

@@ -48,9 +48,7 @@ def astar_run(
     (open list empty), ``NEED_ROOM`` (grow ``heaps`` or ``stack`` and call again) or
     ``PAUSED`` (``expansions`` reached ``stop_at``; call again to go on).
     """
-    step, vertical, horizontal = neighbour_offsets(width)
-    dr = step // width  # row change of each neighbour (exact: |dc| <= 1 < width)
-    dr = (step + 1) // width if False else (step - (step % width + width) % width + width) // width - 1
+    step, vertical, horizontal, drow, dcol = neighbour_offsets(width)
     goal_row = goal // width
     goal_col = goal - goal_row * width
     heap_capacity = heaps.shape[1]
@@ -93,10 +91,7 @@ def astar_run(
             if candidate < g[t]:
                 g[t] = candidate
                 parent[t] = s
-                t_row = row + (1 if k == 1 or k >= 6 else (-1 if k == 0 or k == 4 or k == 5 else 0))
-                f = candidate + heuristic(
-                    heuristic_kind, t_row, col + (t - s) - (t_row - row) * width, goal_row, goal_col, diagonal_cost
-                )
+                f = candidate + heuristic(heuristic_kind, row + drow[k], col + dcol[k], goal_row, goal_col, diagonal_cost)
                 if f <= fs:
                     stack[depth] = t
                     depth += 1

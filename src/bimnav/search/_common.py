@@ -3,14 +3,20 @@
 from __future__ import annotations
 
 import math
+import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-from ..errors import InputError, MissionError
-from ._grid8 import HEURISTICS
+from ..errors import InputError, MissionError, ResourceLimitError
+from ._grid8 import HEURISTICS, MAX_EXPANSIONS, PAUSED, TIME_BUDGET
 
 NO_LIMIT = np.iinfo(np.int64).max
+# expansions per kernel call under a time budget: ~1 ms of search between looks at the clock
+BUDGET_CHUNK = 8192
+# the heap packs a flat cell index into 32 bits
+MAX_CELLS = 2**31 - 1
 
 
 def as_walkable(walkable: Any) -> np.ndarray:
@@ -23,6 +29,16 @@ def as_walkable(walkable: Any) -> np.ndarray:
             raise InputError("walkable must be a bool array (or 0/1 numbers)")
         mask = mask.astype(bool)
     return mask
+
+
+def check_size(mask: np.ndarray) -> None:
+    """Refuse grids whose padded cell count does not fit the kernels' 31-bit cell indices."""
+    rows, cols = mask.shape
+    if (rows + 2) * (cols + 2) > MAX_CELLS:
+        raise ResourceLimitError(
+            f"a {rows}x{cols} grid is too large to search (more than 2**31 cells)",
+            "use a coarser resolution or crop the map",
+        )
 
 
 def check_cell(walkable: np.ndarray, cell: Any, what: str) -> tuple[int, int]:
@@ -126,3 +142,33 @@ def per_cell_array(values: Any, walkable: np.ndarray, what: str, *, nonnegative:
     if nonnegative and (arr < 0).any():
         raise InputError(f"{what} must be >= 0 on walkable cells, found {arr.min():g}")
     return arr
+
+
+def run_in_chunks(
+    step: Callable[[int], tuple[int, int]], max_expansions: int, time_budget_s: float
+) -> tuple[int, int]:
+    """Drive a resumable kernel to the end or to a limit.
+
+    ``step(stop_at)`` runs the kernel until it finishes or has done ``stop_at``
+    expansions in total and returns ``(code, expansions)``; ``PAUSED`` means "more
+    to do". Without a time budget one call runs to the end (or the expansion cap);
+    with one, calls of :data:`BUDGET_CHUNK` expansions alternate with looks at the
+    clock. The clock starts after a zero-expansion call, so a first call's JIT
+    compilation (or cache load) is not charged to the budget.
+    """
+    deadline = math.inf
+    if time_budget_s > 0:
+        code, expansions = step(0)
+        if code != PAUSED:
+            return code, expansions
+        deadline = time.perf_counter() + time_budget_s
+    expansions = 0
+    while True:
+        stop_at = max_expansions if deadline == math.inf else min(max_expansions, expansions + BUDGET_CHUNK)
+        code, expansions = step(stop_at)
+        if code != PAUSED:
+            return code, expansions
+        if expansions >= max_expansions:
+            return MAX_EXPANSIONS, expansions
+        if time.perf_counter() >= deadline:
+            return TIME_BUDGET, expansions

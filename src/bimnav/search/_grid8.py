@@ -29,13 +29,13 @@ ROOM = 9
 
 @njit(cache=True)
 def neighbour_offsets(width):  # pragma: no cover - compiled
-    """Flat offsets of the 8 neighbours and, for each, of its vertical and horizontal parts."""
+    """Flat offsets of the 8 neighbours, of their vertical and horizontal parts, and their row/col steps."""
     dr = np.array([-1, 1, 0, 0, -1, -1, 1, 1], dtype=np.int64)
     dc = np.array([0, 0, -1, 1, -1, 1, -1, 1], dtype=np.int64)
     step = dr * width + dc
     vertical = dr * width
     horizontal = dc
-    return step, vertical, horizontal
+    return step, vertical, horizontal, dr, dc
 
 
 @njit(cache=True, inline="always")

@@ -123,3 +123,31 @@ def grown(heaps: np.ndarray) -> np.ndarray:
     bigger = new_heaps(heaps.shape[0], 2 * heaps.shape[1])
     bigger[:, : heaps.shape[1]] = heaps
     return bigger
+
+
+@njit(cache=True)
+def push_value(heaps, q, size, key, g, cell):  # pragma: no cover - compiled
+    """:func:`push` with a float key and the state's g (for seeding heaps from Python)."""
+    return push(heaps, q, size, order_key(key), tie_item(g, cell))
+
+
+@njit(cache=True)
+def heapify(heaps, q, size):  # pragma: no cover - compiled
+    """Restore the heap order of ``heaps[q, :size]`` in O(size) (bottom-up sift-down)."""
+    for start in range(size // 2 - 1, -1, -1):
+        key = heaps[q, start, 0]
+        item = heaps[q, start, 1]
+        i = start
+        while True:
+            child = 2 * i + 1
+            if child >= size:
+                break
+            if child + 1 < size and _before(heaps[q, child + 1, 0], heaps[q, child + 1, 1], heaps[q, child, 0], heaps[q, child, 1]):
+                child += 1
+            if not _before(heaps[q, child, 0], heaps[q, child, 1], key, item):
+                break
+            heaps[q, i, 0] = heaps[q, child, 0]
+            heaps[q, i, 1] = heaps[q, child, 1]
+            i = child
+        heaps[q, i, 0] = key
+        heaps[q, i, 1] = item

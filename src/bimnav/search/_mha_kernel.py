@@ -1,12 +1,20 @@
 """The compiled Multi-Heuristic A* loops (shared and independent), after Aine et al. 2016.
 
-Queue 0 is the anchor (key ``g + w1 * h0`` with the consistent geometric h0); queues
-1..n use the inadmissible per-cell heuristics ``hs[i - 1]`` (key ``g + w1 * h_i``).
-One pass of the outer loop visits the inadmissible queues round-robin; for each it
-expands from that queue if its minimum key is within ``w2`` times the anchor's,
-else from the anchor. The search stops with the goal as soon as
-``g(goal) <= w2 * OPEN_0.MinKey()``, which with the anchor's
-``OPEN_0.MinKey() <= w1 * g*`` gives ``g(goal) <= w1 * w2 * g*``.
+Queue 0 is the anchor, keyed ``g + w1 * h0`` with the consistent geometric h0;
+queue i >= 1 is keyed ``g + w1 * hs[i - 1]`` with an inadmissible per-cell
+heuristic. Each turn of the round-robin over i = 1..n:
+
+1. stop with the goal if ``g(goal) <= w2 * OPEN_0.MinKey()`` (then
+   ``g(goal) <= w1 * w2 * g*``, because ``OPEN_0.MinKey() <= w1 * g*``);
+2. expand the top of queue i if ``OPEN_i.MinKey() <= w2 * OPEN_0.MinKey()``,
+   else the top of the anchor.
+
+The search has no path once the anchor queue is empty.
+
+Lazy deletion: a queue entry is live only if its key still equals the state's
+current key in that queue (the key is recomputed bit-for-bit from g) and the state
+may still be in that queue. Like the A* kernel these return ``NEED_ROOM`` /
+``PAUSED`` to their Python driver instead of growing arrays or reading clocks.
 """
 
 from __future__ import annotations
@@ -14,264 +22,266 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from . import _heap
-from ._grid8 import CLOCK_EVERY, MAX_EXPANSIONS, NO_PATH, OK, TIME_BUDGET, heuristic, neighbour_offsets, now, walk_back
+from ._grid8 import NEED_ROOM, NO_PATH, OK, PAUSED, ROOM, heuristic, neighbour_offsets
+from ._heap import CELL_MASK, heapify, order_key, pop, push, tie_item
 
-_VERSION_SHIFT = 32
-_INDEX_MASK = (1 << 32) - 1
-
-
-@njit(cache=True)
-def _queues(n_queues, capacity):  # pragma: no cover - compiled
-    keys = np.empty((n_queues, capacity), np.float64)
-    ties = np.empty((n_queues, capacity), np.float32)
-    items = np.empty((n_queues, capacity), np.int64)
-    sizes = np.zeros(n_queues, np.int64)
-    return keys, ties, items, sizes
-
-
-@njit(cache=True)
-def smhastar_kernel(
-    free,
-    width,
-    start,
-    goal,
-    diagonal_cost,
-    anchor_kind,
-    hs,
-    w1,
-    w2,
-    allow_corner_cutting,
-    max_expansions,
-    time_budget_s,
-):  # pragma: no cover - compiled
-    """Shared MHA* (SMHA*): one g and back-pointer for all queues.
-
-    A state leaves every queue when expanded; it is expanded at most once by the
-    anchor (CLOSED_anchor) and at most once by any inadmissible queue (CLOSED_inad).
-    Lazy deletion uses a per-state version, bumped whenever the state's g changes or
-    it is expanded; a queue entry is live only while its version is current.
-
-    Returns ``(status, cost, expansions, path)``.
-    """
-    n = free.size
-    n_inad = hs.shape[0]
-    g = np.full(n, np.inf)
-    parent = np.full(n, -1, np.int32)
-    version = np.zeros(n, np.int64)
-    closed_anchor = np.zeros(n, np.bool_)
-    closed_inad = np.zeros(n, np.bool_)
-    keys, ties, items, sizes = _queues(n_inad + 1, 4096)
-    step, vertical, horizontal = neighbour_offsets(width)
-    goal_row = goal // width
-    goal_col = goal - goal_row * width
-    deadline = now() + time_budget_s if time_budget_s > 0 else np.inf
-
-    g[start] = 0.0
-    start_row = start // width
-    h_start = heuristic(anchor_kind, start_row, start - start_row * width, goal_row, goal_col, diagonal_cost)
-    sizes[0] = _heap.push(keys[0], ties[0], items[0], 0, w1 * h_start, np.float32(0.0), np.int64(start))
-    for i in range(1, n_inad + 1):
-        sizes[i] = _heap.push(keys[i], ties[i], items[i], 0, w1 * hs[i - 1, start], np.float32(0.0), np.int64(start))
-
-    expansions = 0
-    status = NO_PATH
-    running = True
-    while running:
-        for i in range(1, n_inad + 1):
-            min_anchor = _min_key(keys, ties, items, sizes, 0, version)
-            if min_anchor == np.inf:
-                # the anchor has nothing left: every reachable state was expanded
-                status = OK if g[goal] < np.inf else NO_PATH
-                running = False
-                break
-            if g[goal] <= w2 * min_anchor:
-                status = OK
-                running = False
-                break
-            if expansions >= max_expansions:
-                status = MAX_EXPANSIONS
-                running = False
-                break
-            if deadline < np.inf and expansions % CLOCK_EVERY == 0 and now() > deadline:
-                status = TIME_BUDGET
-                running = False
-                break
-            queue = i if _min_key(keys, ties, items, sizes, i, version) <= w2 * min_anchor else 0
-            s = np.int64(items[queue, 0] & _INDEX_MASK)
-            if queue == 0:
-                closed_anchor[s] = True
-            else:
-                closed_inad[s] = True
-            version[s] += 1  # leaves every queue
-            expansions += 1
-            gs = g[s]
-            for k in range(8):
-                t = s + step[k]
-                if not free[t] or closed_anchor[t]:
-                    continue
-                if k < 4:
-                    cost = 1.0
-                else:
-                    if not allow_corner_cutting and not (free[s + vertical[k]] and free[s + horizontal[k]]):
-                        continue
-                    cost = diagonal_cost
-                candidate = gs + cost
-                if candidate < g[t]:
-                    g[t] = candidate
-                    parent[t] = s
-                    version[t] += 1
-                    item = (version[t] << _VERSION_SHIFT) | t
-                    t_row = t // width
-                    key0 = candidate + w1 * heuristic(
-                        anchor_kind, t_row, t - t_row * width, goal_row, goal_col, diagonal_cost
-                    )
-                    if sizes.max() == keys.shape[1]:
-                        keys = _heap.grown_rows(keys)
-                        ties = _heap.grown_rows(ties)
-                        items = _heap.grown_rows(items)
-                    tie = np.float32(-candidate)
-                    sizes[0] = _heap.push(keys[0], ties[0], items[0], sizes[0], key0, tie, item)
-                    if not closed_inad[t]:
-                        for j in range(1, n_inad + 1):
-                            key_j = candidate + w1 * hs[j - 1, t]
-                            if key_j <= w2 * key0:
-                                sizes[j] = _heap.push(keys[j], ties[j], items[j], sizes[j], key_j, tie, item)
-    if status == OK:
-        return status, g[goal], expansions, walk_back(parent, start, goal)
-    return status, np.inf, expansions, np.zeros(0, np.int64)
-
-
-@njit(cache=True)
-def _min_key(keys, ties, items, sizes, queue, version):  # pragma: no cover - compiled
-    """Drop dead entries from the top of ``queue``; its minimum key (inf if empty)."""
-    while sizes[queue] > 0:
-        item = items[queue, 0]
-        if (item >> _VERSION_SHIFT) == version[item & _INDEX_MASK]:
-            return keys[queue, 0]
-        sizes[queue] = _heap.pop(keys[queue], ties[queue], items[queue], sizes[queue])
-    return np.inf
-
-
-@njit(cache=True)
-def imhastar_kernel(
-    free,
-    width,
-    start,
-    goal,
-    diagonal_cost,
-    anchor_kind,
-    hs,
-    w1,
-    w2,
-    allow_corner_cutting,
-    max_expansions,
-    time_budget_s,
-):  # pragma: no cover - compiled
-    """Independent MHA* (IMHA*): every queue runs its own search with its own g, back-pointers, CLOSED.
-
-    Search i terminates the whole run when ``g_i(goal) <= w2 * OPEN_0.MinKey()`` at its
-    turn, returning its own path. Lazy deletion: an entry is live while its state is
-    not closed in that search and its key equals the state's current key there.
-
-    Returns ``(status, cost, expansions, path)``.
-    """
-    n = free.size
-    n_queues = hs.shape[0] + 1
-    g = np.full((n_queues, n), np.inf)
-    parent = np.full((n_queues, n), -1, np.int32)
-    closed = np.zeros((n_queues, n), np.bool_)
-    keys, ties, items, sizes = _queues(n_queues, 4096)
-    step, vertical, horizontal = neighbour_offsets(width)
-    goal_row = goal // width
-    goal_col = goal - goal_row * width
-    deadline = now() + time_budget_s if time_budget_s > 0 else np.inf
-
-    for q in range(n_queues):
-        g[q, start] = 0.0
-        key = _imha_key(q, start, 0.0, w1, hs, anchor_kind, width, goal_row, goal_col, diagonal_cost)
-        sizes[q] = _heap.push(keys[q], ties[q], items[q], 0, key, np.float32(0.0), np.int64(start))
-
-    expansions = 0
-    status = NO_PATH
-    winner = 0
-    running = True
-    while running:
-        for i in range(1, n_queues):
-            min_anchor = _imha_min_key(keys, ties, items, sizes, 0, g, closed, w1, hs,
-                                       anchor_kind, width, goal_row, goal_col, diagonal_cost)  # fmt: skip
-            if min_anchor == np.inf:
-                status = NO_PATH  # the anchor alone is a complete search
-                running = False
-                break
-            min_i = _imha_min_key(keys, ties, items, sizes, i, g, closed, w1, hs,
-                                  anchor_kind, width, goal_row, goal_col, diagonal_cost)  # fmt: skip
-            queue = i if min_i <= w2 * min_anchor else 0
-            if g[queue, goal] <= w2 * min_anchor:
-                status = OK
-                winner = queue
-                running = False
-                break
-            if expansions >= max_expansions:
-                status = MAX_EXPANSIONS
-                running = False
-                break
-            if deadline < np.inf and expansions % CLOCK_EVERY == 0 and now() > deadline:
-                status = TIME_BUDGET
-                running = False
-                break
-            s = items[queue, 0]
-            sizes[queue] = _heap.pop(keys[queue], ties[queue], items[queue], sizes[queue])
-            closed[queue, s] = True
-            expansions += 1
-            gs = g[queue, s]
-            for k in range(8):
-                t = s + step[k]
-                if not free[t]:
-                    continue
-                if k < 4:
-                    cost = 1.0
-                else:
-                    if not allow_corner_cutting and not (free[s + vertical[k]] and free[s + horizontal[k]]):
-                        continue
-                    cost = diagonal_cost
-                candidate = gs + cost
-                if candidate < g[queue, t]:
-                    g[queue, t] = candidate
-                    parent[queue, t] = s
-                    if not closed[queue, t]:
-                        key = _imha_key(queue, t, candidate, w1, hs, anchor_kind, width,
-                                        goal_row, goal_col, diagonal_cost)  # fmt: skip
-                        if sizes[queue] == keys.shape[1]:
-                            keys = _heap.grown_rows(keys)
-                            ties = _heap.grown_rows(ties)
-                            items = _heap.grown_rows(items)
-                        sizes[queue] = _heap.push(
-                            keys[queue], ties[queue], items[queue], sizes[queue], key, np.float32(-candidate), t
-                        )
-    if status == OK:
-        return status, g[winner, goal], expansions, walk_back(parent[winner], start, goal)
-    return status, np.inf, expansions, np.zeros(0, np.int64)
+# compact a queue once it holds this many times more entries than there are open states
+_DEAD_RATIO = 4
+_COMPACT_MIN = 4096
 
 
 @njit(cache=True, inline="always")
-def _imha_key(queue, s, gs, w1, hs, anchor_kind, width, goal_row, goal_col, diagonal_cost):  # pragma: no cover
-    if queue > 0:
-        return gs + w1 * hs[queue - 1, s]
+def _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost):  # pragma: no cover - compiled
     row = s // width
-    return gs + w1 * heuristic(anchor_kind, row, s - row * width, goal_row, goal_col, diagonal_cost)
+    return heuristic(anchor_kind, row, s - row * width, goal_row, goal_col, diagonal_cost)
+
+
+@njit(cache=True, inline="always")
+def _smha_live_key(heaps, q, i, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+                   anchor_kind, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
+    """The key of entry ``i`` of SMHA* queue ``q`` if it is live, else NaN."""
+    s = heaps[q, i, 1] & CELL_MASK
+    if q == 0:
+        if not in_anchor[s]:
+            return np.nan
+        key = g[s] + w1 * _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost)
+    else:
+        if closed_inad[s] or closed_anchor[s]:
+            return np.nan
+        key = g[s] + w1 * hs[q - 1, s]
+    return key if order_key(key) == heaps[q, i, 0] else np.nan
 
 
 @njit(cache=True)
-def _imha_min_key(keys, ties, items, sizes, queue, g, closed, w1, hs,
-                  anchor_kind, width, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover
-    """Drop dead entries from the top of ``queue`` (closed there, or superseded); its minimum key."""
-    while sizes[queue] > 0:
-        s = items[queue, 0]
-        if not closed[queue, s]:
-            key = _imha_key(queue, s, g[queue, s], w1, hs, anchor_kind, width,
-                            goal_row, goal_col, diagonal_cost)  # fmt: skip
-            if key == keys[queue, 0]:
-                return key
-        sizes[queue] = _heap.pop(keys[queue], ties[queue], items[queue], sizes[queue])
+def _smha_min_key(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+                  anchor_kind, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
+    """Drop dead entries from the top of SMHA* queue ``q``; return its minimum key (inf if empty)."""
+    while sizes[q] > 0:
+        key = _smha_live_key(heaps, q, 0, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+                             anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
+        if not np.isnan(key):
+            return key
+        sizes[q] = pop(heaps, q, sizes[q])
     return np.inf
+
+
+@njit(cache=True)
+def _smha_compact(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+                  anchor_kind, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
+    """Drop every dead entry of SMHA* queue ``q`` and re-heapify.
+
+    States expanded by one queue stay as dead entries in the others; when the
+    anchor rarely expands, its heap would otherwise fill with them (millions on a
+    2000x2000 floor) and every push and pop would touch a huge array.
+    """
+    kept = 0
+    for i in range(sizes[q]):
+        key = _smha_live_key(heaps, q, i, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+                             anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
+        if not np.isnan(key):
+            heaps[q, kept, 0] = heaps[q, i, 0]
+            heaps[q, kept, 1] = heaps[q, i, 1]
+            kept += 1
+    sizes[q] = kept
+    heapify(heaps, q, kept)
+
+
+@njit(cache=True)
+def smhastar_run(
+    free,
+    width,
+    goal,
+    diagonal_cost,
+    anchor_kind,
+    hs,
+    w1,
+    w2,
+    allow_corner_cutting,
+    g,
+    parent,
+    in_anchor,
+    closed_anchor,
+    closed_inad,
+    heaps,
+    sizes,
+    turn,
+    expansions,
+    stop_at,
+):  # pragma: no cover - compiled
+    """Shared MHA* (SMHA*): one g / back-pointer table for all queues.
+
+    Expanding a state takes it out of every queue (``in_anchor`` false, and the
+    CLOSED flag of the side that expanded it); it is expanded at most once by the
+    anchor (CLOSED_anchor) and at most once by the inadmissible queues together
+    (CLOSED_inad). A successor whose g improves gets the new g and back-pointer even
+    if closed; unless CLOSED_anchor it re-enters the anchor, and unless also
+    CLOSED_inad it enters each queue i whose key is within ``w2`` of its anchor key.
+
+    Returns ``(status, turn, expansions)``; ``turn`` is the inadmissible queue whose
+    turn it is (1..n), to resume the round-robin.
+    """
+    n_inad = hs.shape[0]
+    step, vertical, horizontal, drow, dcol = neighbour_offsets(width)
+    goal_row = goal // width
+    goal_col = goal - goal_row * width
+    capacity = heaps.shape[1]
+    n_open = 0  # states with in_anchor set: an upper bound on the live entries of any queue
+    for i in range(in_anchor.size):
+        n_open += in_anchor[i]
+    while True:
+        limit = _DEAD_RATIO * n_open + _COMPACT_MIN
+        for q in range(n_inad + 1):
+            if sizes[q] > limit:
+                _smha_compact(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+                              anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
+        min_anchor = _smha_min_key(heaps, sizes, 0, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+                                   anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
+        if g[goal] <= w2 * min_anchor:  # also when the anchor is empty (inf) and the goal was reached
+            return (OK if g[goal] < np.inf else NO_PATH), turn, expansions
+        if sizes.max() + ROOM > capacity:
+            return NEED_ROOM, turn, expansions
+        if expansions >= stop_at:
+            return PAUSED, turn, expansions
+        min_turn = _smha_min_key(heaps, sizes, turn, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+                                 anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
+        queue = turn if min_turn <= w2 * min_anchor else 0
+        turn = turn + 1 if turn < n_inad else 1
+        s = heaps[queue, 0, 1] & CELL_MASK
+        if queue == 0:
+            closed_anchor[s] = True
+        else:
+            closed_inad[s] = True
+        if in_anchor[s]:
+            n_open -= 1
+        in_anchor[s] = False  # out of every queue; the top entries die lazily
+        expansions += 1
+        gs = g[s]
+        row = s // width
+        col = s - row * width
+        for k in range(8):
+            t = s + step[k]
+            if not free[t]:
+                continue
+            if k < 4:
+                cost = 1.0
+            else:
+                if not allow_corner_cutting and not (free[s + vertical[k]] and free[s + horizontal[k]]):
+                    continue
+                cost = diagonal_cost
+            candidate = gs + cost
+            if candidate < g[t] and not closed_anchor[t]:
+                g[t] = candidate
+                parent[t] = s
+                key0 = candidate + w1 * heuristic(
+                    anchor_kind, row + drow[k], col + dcol[k], goal_row, goal_col, diagonal_cost
+                )
+                item = tie_item(candidate, t)
+                sizes[0] = push(heaps, 0, sizes[0], order_key(key0), item)
+                if not in_anchor[t]:
+                    n_open += 1
+                in_anchor[t] = True
+                if not closed_inad[t]:
+                    for j in range(1, n_inad + 1):
+                        key_j = candidate + w1 * hs[j - 1, t]
+                        if key_j <= w2 * key0:
+                            sizes[j] = push(heaps, j, sizes[j], order_key(key_j), item)
+            elif candidate < g[t]:
+                g[t] = candidate  # CLOSED_anchor: better g and back-pointer, no re-insertion
+                parent[t] = s
+
+
+@njit(cache=True)
+def _imha_min_key(heaps, sizes, q, g, hs, w1, closed, width, anchor_kind, goal_row, goal_col,
+                  diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
+    """Drop dead entries from the top of IMHA* queue ``q``; return its minimum key (inf if empty)."""
+    while sizes[q] > 0:
+        s = heaps[q, 0, 1] & CELL_MASK
+        if not closed[q, s]:
+            if q == 0:
+                key = g[0, s] + w1 * _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost)
+            else:
+                key = g[q, s] + w1 * hs[q - 1, s]
+            if order_key(key) == heaps[q, 0, 0]:
+                return key
+        sizes[q] = pop(heaps, q, sizes[q])
+    return np.inf
+
+
+@njit(cache=True)
+def imhastar_run(
+    free,
+    width,
+    goal,
+    diagonal_cost,
+    anchor_kind,
+    hs,
+    w1,
+    w2,
+    allow_corner_cutting,
+    g,
+    parent,
+    closed,
+    heaps,
+    sizes,
+    turn,
+    expansions,
+    stop_at,
+):  # pragma: no cover - compiled
+    """Independent MHA* (IMHA*): queue q is its own weighted A* with ``g[q]``, ``parent[q]``, ``closed[q]``.
+
+    At its turn, search q (the inadmissible one or the anchor, as the ``w2`` test
+    picks) ends the run if ``g_q(goal) <= w2 * OPEN_0.MinKey()``; its own
+    back-pointers then give the path.
+
+    Returns ``(status, turn, expansions, winner)`` with ``winner`` the search whose
+    path reached the goal.
+    """
+    n_inad = hs.shape[0]
+    step, vertical, horizontal, drow, dcol = neighbour_offsets(width)
+    goal_row = goal // width
+    goal_col = goal - goal_row * width
+    capacity = heaps.shape[1]
+    while True:
+        min_anchor = _imha_min_key(heaps, sizes, 0, g, hs, w1, closed, width, anchor_kind, goal_row, goal_col,
+                                   diagonal_cost)  # fmt: skip
+        if min_anchor == np.inf:
+            return NO_PATH, turn, expansions, 0  # the anchor alone is a complete search
+        min_turn = _imha_min_key(heaps, sizes, turn, g, hs, w1, closed, width, anchor_kind, goal_row, goal_col,
+                                 diagonal_cost)  # fmt: skip
+        queue = turn if min_turn <= w2 * min_anchor else 0
+        if g[queue, goal] <= w2 * min_anchor:
+            return OK, turn, expansions, queue
+        if sizes[queue] + ROOM > capacity:
+            return NEED_ROOM, turn, expansions, 0
+        if expansions >= stop_at:
+            return PAUSED, turn, expansions, 0
+        turn = turn + 1 if turn < n_inad else 1
+        s = heaps[queue, 0, 1] & CELL_MASK
+        sizes[queue] = pop(heaps, queue, sizes[queue])
+        closed[queue, s] = True
+        expansions += 1
+        gs = g[queue, s]
+        row = s // width
+        col = s - row * width
+        for k in range(8):
+            t = s + step[k]
+            if not free[t]:
+                continue
+            if k < 4:
+                cost = 1.0
+            else:
+                if not allow_corner_cutting and not (free[s + vertical[k]] and free[s + horizontal[k]]):
+                    continue
+                cost = diagonal_cost
+            candidate = gs + cost
+            if candidate < g[queue, t]:
+                g[queue, t] = candidate
+                parent[queue, t] = s
+                if not closed[queue, t]:
+                    if queue == 0:
+                        key = candidate + w1 * heuristic(
+                            anchor_kind, row + drow[k], col + dcol[k], goal_row, goal_col, diagonal_cost
+                        )
+                    else:
+                        key = candidate + w1 * hs[queue - 1, t]
+                    sizes[queue] = push(heaps, queue, sizes[queue], order_key(key), tie_item(candidate, t))

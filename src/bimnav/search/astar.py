@@ -8,18 +8,21 @@ from typing import Any
 
 import numpy as np
 
-from ._astar_kernel import astar_kernel
+from ._astar_kernel import astar_run
 from ._common import (
     as_walkable,
     check_cell,
     check_diagonal_cost,
+    check_size,
     flat_index,
     heuristic_kind,
     limits,
     padded_flat,
+    run_in_chunks,
     unflatten,
 )
-from ._grid8 import STATUS_NAMES
+from ._grid8 import NEED_ROOM, OK, ROOM, STATUS_NAMES, walk_back
+from ._heap import grown, new_heaps
 from .result import SearchResult, path_length
 
 _NO_MULTIPLIER = np.ones(1, dtype=np.float64)
@@ -57,8 +60,8 @@ def astar(
         Stop with ``status="max_expansions"`` after this many expansions.
     time_budget_s : float, optional
         Stop with ``status="time_budget"`` once the search has run this long. The
-        clock starts inside the compiled kernel (a first call's JIT compilation is
-        not charged) and is read every 1024 expansions.
+        kernel then runs in slices of 8192 expansions with a look at the clock in
+        between; a first call's JIT compilation is not charged.
 
     Returns
     -------
@@ -106,43 +109,59 @@ def run_astar(
     multiplier: np.ndarray | None,
     planner: str,
 ) -> SearchResult:
-    """Validate, run the A* kernel, and package the result.
+    """Validate, drive the A* kernel, and package the result.
 
     ``multiplier`` (already padded and flattened) scales the cost of a step into
     each cell; ``None`` for plain geometric costs.
     """
     t0 = time.perf_counter()
     mask = as_walkable(walkable)
+    check_size(mask)
     start_rc = check_cell(mask, start, "start")
     goal_rc = check_cell(mask, goal, "goal")
     kind = heuristic_kind(heuristic)
     diag = check_diagonal_cost(diagonal_cost, heuristic)
     cap, budget = limits(max_expansions, time_budget_s)
-    width = mask.shape[1] + 2
     if start_rc == goal_rc:
         return SearchResult(
             path=np.array([start_rc], dtype=np.int64), length=0.0, cost=0.0, expansions=0,
             bound=1.0, found=True, status="ok", time_s=time.perf_counter() - t0, planner=planner,
         )  # fmt: skip
-    status, cost, expansions, flat_path = astar_kernel(
-        padded_flat(mask),
-        width,
-        flat_index(start_rc, width),
-        flat_index(goal_rc, width),
-        diag,
-        kind,
-        bool(allow_corner_cutting),
-        _NO_MULTIPLIER if multiplier is None else multiplier,
-        multiplier is not None,
-        cap,
-        budget,
-    )
-    path = unflatten(flat_path, width)
-    found = status == 0
+
+    free = padded_flat(mask)
+    width = mask.shape[1] + 2
+    start_i, goal_i = flat_index(start_rc, width), flat_index(goal_rc, width)
+    g = np.full(free.size, np.inf)
+    parent = np.full(free.size, -1, dtype=np.int32)
+    closed = np.zeros(free.size, dtype=bool)
+    g[start_i] = 0.0
+    mult = _NO_MULTIPLIER if multiplier is None else multiplier
+    capacity = initial_capacity(free.size)
+    state = {"heaps": new_heaps(1, capacity), "size": 0, "stack": np.empty(capacity, np.int64), "depth": 1}
+    state["stack"][0] = start_i  # the start is expanded first, like any equal-f state
+
+    def step(stop_at: int) -> tuple[int, int]:
+        while True:
+            code, state["size"], state["depth"], expansions = astar_run(
+                free, width, goal_i, diag, kind, bool(allow_corner_cutting), mult, multiplier is not None,
+                g, parent, closed, state["heaps"], state["size"], state["stack"], state["depth"],
+                state.setdefault("expansions", 0), stop_at,
+            )  # fmt: skip
+            state["expansions"] = expansions
+            if code != NEED_ROOM:
+                return code, expansions
+            if state["size"] + ROOM > state["heaps"].shape[1]:
+                state["heaps"] = grown(state["heaps"])
+            if state["depth"] + ROOM > state["stack"].shape[0]:
+                state["stack"] = np.concatenate([state["stack"], np.empty_like(state["stack"])])
+
+    status, expansions = run_in_chunks(step, cap, budget)
+    found = status == OK
+    path = unflatten(walk_back(parent, start_i, goal_i), width) if found else np.zeros((0, 2), np.int64)
     return SearchResult(
         path=path,
         length=path_length(path, diag) if found else math.inf,
-        cost=float(cost),
+        cost=float(g[goal_i]) if found else math.inf,
         expansions=int(expansions),
         bound=1.0,
         found=found,
@@ -150,3 +169,8 @@ def run_astar(
         time_s=time.perf_counter() - t0,
         planner=planner,
     )
+
+
+def initial_capacity(cells: int) -> int:
+    """First heap/stack capacity: small grids stay small, big ones skip early doublings."""
+    return max(1024, min(cells // 64, 1 << 20))

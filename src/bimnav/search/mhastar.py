@@ -14,18 +14,22 @@ from ._common import (
     as_walkable,
     check_cell,
     check_diagonal_cost,
+    check_size,
     flat_index,
     heuristic_kind,
     limits,
     padded_flat,
     per_cell_array,
+    run_in_chunks,
     unflatten,
 )
-from ._grid8 import STATUS_NAMES
-from ._mha_kernel import imhastar_kernel, smhastar_kernel
+from ._grid8 import NEED_ROOM, OK, STATUS_NAMES, heuristic, walk_back
+from ._heap import grown, new_heaps, push_value
+from ._mha_kernel import imhastar_run, smhastar_run
+from .astar import initial_capacity
 from .result import SearchResult, path_length
 
-VARIANTS = {"shared": smhastar_kernel, "independent": imhastar_kernel}
+VARIANTS = ("shared", "independent")
 
 
 def mhastar(
@@ -102,6 +106,7 @@ def mhastar(
     """
     t0 = time.perf_counter()
     mask = as_walkable(walkable)
+    check_size(mask)
     start_rc = check_cell(mask, start, "start")
     goal_rc = check_cell(mask, goal, "goal")
     w1f, w2f = _weight(w1, "w1"), _weight(w2, "w2")
@@ -121,31 +126,25 @@ def mhastar(
             path=np.array([start_rc], dtype=np.int64), length=0.0, cost=0.0, expansions=0,
             bound=bound, found=True, status="ok", time_s=time.perf_counter() - t0, planner=planner,
         )  # fmt: skip
+    free = padded_flat(mask)
     width = mask.shape[1] + 2
-    stacked = np.empty((len(heuristics), mask.size + 2 * width + 2 * mask.shape[0]), dtype=np.float64)
+    start_i, goal_i = flat_index(start_rc, width), flat_index(goal_rc, width)
+    hs = np.empty((len(heuristics), free.size), dtype=np.float64)
     for i, h in enumerate(heuristics):
-        values = per_cell_array(h, mask, f"heuristics[{i}]")
-        stacked[i] = np.pad(values, 1).ravel()
-    status, cost, expansions, flat_path = VARIANTS[variant](
-        padded_flat(mask),
-        width,
-        flat_index(start_rc, width),
-        flat_index(goal_rc, width),
-        diag,
-        kind,
-        stacked,
-        w1f,
-        w2f,
-        bool(allow_corner_cutting),
-        cap,
-        budget,
-    )
-    path = unflatten(flat_path, width)
-    found = status == 0
+        hs[i] = np.pad(per_cell_array(h, mask, f"heuristics[{i}]"), 1).ravel()
+    h_start = _anchor_value(start_rc, goal_rc, kind, diag)
+    run = _shared if variant == "shared" else _independent
+    status, expansions, _, parent = run(free, width, start_i, goal_i, diag, kind, hs, w1f, w2f,
+                                              bool(allow_corner_cutting), h_start, cap, budget)  # fmt: skip
+    found = status == OK
+    path = unflatten(walk_back(parent, start_i, goal_i), width) if found else np.zeros((0, 2), np.int64)
+    # The back-pointer chain can be shorter than g(goal): ancestors may have improved
+    # after the goal's g was set. The path's own length is the honest cost.
+    length = path_length(path, diag) if found else math.inf
     return SearchResult(
         path=path,
-        length=path_length(path, diag) if found else math.inf,
-        cost=float(cost),
+        length=length,
+        cost=length,
         expansions=int(expansions),
         bound=bound,
         found=found,
@@ -163,3 +162,66 @@ def _weight(value: float, name: str) -> float:
     if not (w >= 1.0 and math.isfinite(w)):
         raise InputError(f"{name} must be a finite number >= 1, got {value!r}", "MHA*'s bound w1*w2 needs both >= 1")
     return w
+
+
+def _anchor_value(start: tuple[int, int], goal: tuple[int, int], kind: int, diagonal_cost: float) -> float:
+    return float(heuristic(kind, start[0], start[1], goal[0], goal[1], diagonal_cost))
+
+
+def _shared(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, cap, budget):
+    """Drive the SMHA* kernel; return (status, expansions, g(goal), parent)."""
+    n = free.size
+    g = np.full(n, np.inf)
+    parent = np.full(n, -1, dtype=np.int32)
+    in_anchor = np.zeros(n, dtype=bool)
+    closed_anchor = np.zeros(n, dtype=bool)
+    closed_inad = np.zeros(n, dtype=bool)
+    queues = hs.shape[0] + 1
+    state = {"heaps": new_heaps(queues, initial_capacity(n)), "sizes": np.zeros(queues, np.int64), "turn": 1, "expansions": 0}
+    g[start] = 0.0
+    in_anchor[start] = True
+    state["sizes"][0] = push_value(state["heaps"], 0, 0, w1 * h_start, 0.0, start)
+    for q in range(1, queues):
+        state["sizes"][q] = push_value(state["heaps"], q, 0, w1 * hs[q - 1, start], 0.0, start)
+
+    def step(stop_at: int) -> tuple[int, int]:
+        while True:
+            code, state["turn"], state["expansions"] = smhastar_run(
+                free, width, goal, diag, kind, hs, w1, w2, cutting, g, parent, in_anchor, closed_anchor,
+                closed_inad, state["heaps"], state["sizes"], state["turn"], state["expansions"], stop_at,
+            )  # fmt: skip
+            if code != NEED_ROOM:
+                return code, state["expansions"]
+            state["heaps"] = grown(state["heaps"])
+
+    status, expansions = run_in_chunks(step, cap, budget)
+    return status, expansions, g[goal], parent
+
+
+def _independent(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, cap, budget):
+    """Drive the IMHA* kernel; return (status, expansions, g(goal), parent) of the winning search."""
+    n = free.size
+    queues = hs.shape[0] + 1
+    g = np.full((queues, n), np.inf)
+    parent = np.full((queues, n), -1, dtype=np.int32)
+    closed = np.zeros((queues, n), dtype=bool)
+    state = {"heaps": new_heaps(queues, initial_capacity(n)), "sizes": np.zeros(queues, np.int64), "turn": 1,
+             "expansions": 0, "winner": 0}  # fmt: skip
+    g[:, start] = 0.0
+    state["sizes"][0] = push_value(state["heaps"], 0, 0, w1 * h_start, 0.0, start)
+    for q in range(1, queues):
+        state["sizes"][q] = push_value(state["heaps"], q, 0, w1 * hs[q - 1, start], 0.0, start)
+
+    def step(stop_at: int) -> tuple[int, int]:
+        while True:
+            code, state["turn"], state["expansions"], state["winner"] = imhastar_run(
+                free, width, goal, diag, kind, hs, w1, w2, cutting, g, parent, closed,
+                state["heaps"], state["sizes"], state["turn"], state["expansions"], stop_at,
+            )  # fmt: skip
+            if code != NEED_ROOM:
+                return code, state["expansions"]
+            state["heaps"] = grown(state["heaps"])
+
+    status, expansions = run_in_chunks(step, cap, budget)
+    winner = state["winner"]
+    return status, expansions, g[winner, goal], parent[winner]

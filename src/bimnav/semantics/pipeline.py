@@ -29,6 +29,9 @@ from bimnav.semantics.prompt import PROMPT_VERSION
 from bimnav.semantics.rules import match_family, rate_by_rules
 
 HAND_SET_BACKENDS = ("manual",)
+# every backend option; one meant for another backend is ignored, an unknown one is a typo
+BACKEND_OPTIONS = frozenset({"base_url", "model", "api_key", "timeout_s", "retries", "backoff_s", "chunk_size",
+                             "seed", "client", "model_path", "n_ctx", "n_threads", "manual_file"})
 
 
 def _check_families(families: Sequence[Family]) -> None:
@@ -145,6 +148,9 @@ def assess(families: Sequence[Family], assessor: str = "rules", *, context: str 
         raise AssessorError(f"Unknown assessor {assessor!r}.", hint=f"use one of: {', '.join(assessor_names())}")
     if normalize not in (None, *NORMALIZE_MODES):
         raise InputError(f"Unknown normalisation {normalize!r}.", hint="use 'none' or 'paper'")
+    unknown = sorted(set(options) - BACKEND_OPTIONS)
+    if unknown:
+        raise InputError(f"Unknown assessor option {unknown[0]!r}.", hint=f"use: {', '.join(sorted(BACKEND_OPTIONS))}")
     families = list(families)
     _check_families(families)
     override = match_manual(load_manual(overrides), families, overrides) if overrides else {}

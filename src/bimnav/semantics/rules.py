@@ -151,7 +151,21 @@ def ifc_ancestors(ifc_class: str) -> tuple[str, ...]:
 
 def family_text(family: Family) -> str:
     """The folded text the lexicon is matched against: key, names, descriptions, name-like properties."""
-    parts: list[str] = [family.key, *family.names, *family.descriptions]
+    return fold_text(" ".join([_primary_text(family), _secondary_text(family)]))
+
+
+def _primary_text(family: Family) -> str:
+    """What the family *is called*: its key and its objects' names."""
+    return fold_text(" ".join([family.key, *family.names]))
+
+
+def _secondary_text(family: Family) -> str:
+    """What is said *about* it: descriptions and name-like property values.
+
+    These often mention other things (a wall described as "between Lab 102 and Storage 104"), so
+    they may raise a family to a hazard but never file it under furniture or structure.
+    """
+    parts: list[str] = list(family.descriptions)
     for k, v in family.properties.items():
         if isinstance(v, str) and _NAME_LIKE_KEY.search(str(k)):
             parts.append(v)
@@ -183,10 +197,12 @@ def match_family(family: Family) -> RuleMatch:
     Adding words to a family can only add matches, so it can raise a rating but never lower it.
     """
     tax = taxonomy()
-    text = family_text(family)
+    primary, secondary = _primary_text(family), _secondary_text(family)
     hits: list[tuple[Category, str, bool]] = []
     for c in tax.categories:
-        term = _keyword_hit(c, text)
+        term = _keyword_hit(c, primary)
+        if term is None and c.group == "hazard":
+            term = _keyword_hit(c, secondary)
         if term is not None:
             hits.append((c, term, False))
     by_class = _class_category(family.ifc_class, tax)
@@ -226,10 +242,8 @@ class RulesAssessor:
     model: str | None = None
     cacheable = False
 
-    def __init__(self, **options: Any) -> None:
-        if options:
-            # backend options for other assessors are harmless here; nothing to configure
-            pass
+    def __init__(self, **_: Any) -> None:
+        """The rules take no options (those meant for other backends are ignored)."""
 
     def rate(self, families: Sequence[Family], context: str | None) -> dict[str, Rating]:
         return {f.key: rate_by_rules(f) for f in families}
