@@ -46,7 +46,7 @@ class SearchParams(BaseModel):
     w2: float = Field(1.5, ge=1.0, le=100.0, description="MHA* factor of inadmissible over anchor keys")
     variant: Literal["shared", "independent"] = "shared"
     apf_weight: float = Field(2.0, ge=0.0, le=1e4, description="weight of U_rep in the Euclidean+potential MHA* heuristic")
-    alpha: float = Field(4.0, ge=0.0, le=1e4, description="cost-aware A*: edge cost = length * (1 + alpha * U_rep)")
+    alpha: float = Field(1.0, ge=0.0, le=1e4, description="cost-aware A*: edge cost = length * (1 + alpha * U_rep)")
     heuristic: Literal["euclidean", "octile"] = "euclidean"
     allow_corner_cutting: bool = False
     max_expansions: int | None = Field(None, gt=0)

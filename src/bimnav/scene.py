@@ -11,7 +11,7 @@ The ``role`` says what the floor plan does with an object:
 
 ``obstacle``   blocks the robot where it lies inside the height band
 ``door``       passable unless its state is ``closed`` (then an obstacle)
-``window``     never a passage, never an obstacle by itself (the wall around it is)
+``window``     never a passage; blocks where its body lies inside the band (low sills, glazing)
 ``stair``      an obstacle for a ground robot (stairs, ramps), marked as such
 ``space``      walkable floor area (IfcSpace, JSON ``floor`` polygons)
 ``slab``       floor area used where a storey has no spaces

@@ -62,7 +62,7 @@ def test_compare_json_has_ratios(capsys):
 
 @pytest.mark.parametrize("argv, fragment", [
     (["plan", "missing.json", "--start", "1,1", "--goal", "2,2"], "file not found"),
-    (["plan", CORRIDOR, "--start", "6.4,0.45", "--goal", "8.75,8.3"], "inside 'Grinder'"),
+    (["plan", CORRIDOR, "--start", "6.2,2.0", "--goal", "8.75,8.3"], "inside 'Grinder'"),
     (["plan", CORRIDOR, "--start", "-9,0", "--goal", "8.75,8.3"], "off the map"),
     (["plan", CORRIDOR, "--start", "0.8,1.25", "--goal", "8.75,8.3", "--max-expansions", "5", "--planner", "astar"],
      "expansion limit"),

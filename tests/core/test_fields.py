@@ -65,4 +65,4 @@ def test_total_uses_the_standard_sign_by_default_and_the_papers_as_option():
     assert std.total[19, 19] < std.total[10, 10], "standard potential falls toward the goal"
     paper = build_fields(labels, (19, 19), {0: 0.5}, 0.1, FieldParams(sign="paper"))
     assert paper.total[19, 19] > paper.total[10, 10], "the paper's literal F_total rises toward the goal"
-    np.testing.assert_allclose(paper.total, paper.repulsive - paper.attractive, atol=1e-6)
+    np.testing.assert_allclose(paper.total, paper.repulsive_smoothed - paper.attractive, atol=1e-6)

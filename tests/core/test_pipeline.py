@@ -43,7 +43,9 @@ def test_plans_stay_off_obstacles_in_configuration_space(corridor):
 def test_smoothing_and_danger_weighting_keep_farther_from_objects(corridor):
     _, grid, m = corridor
     plans = {p.planner: p for p in run_variants(grid, m["start"], m["goal"], dangers=DANGERS)}
-    assert plans["mha_smooth"].metrics["ado_m"] > plans["astar"].metrics["ado_m"]
+    smooth, naive_m = plans["mha_smooth"].metrics, plans["astar"].metrics
+    assert smooth["ado_m"] >= 1.2 * naive_m["ado_m"]
+    assert smooth["path_length_m"] <= 1.05 * naive_m["path_length_m"]
     grinder = {r["family"]: r["closest_m"] for r in plans["mha_danger"].closest}["Grinder"]
     naive = {r["family"]: r["closest_m"] for r in plans["astar"].closest}["Grinder"]
     assert grinder >= naive
@@ -52,7 +54,7 @@ def test_smoothing_and_danger_weighting_keep_farther_from_objects(corridor):
 def test_start_inside_an_obstacle_names_it(corridor):
     _, grid, m = corridor
     with pytest.raises(MissionError, match="inside 'Grinder'.*nearest free point"):
-        bimnav.plan(grid, (6.4, 0.45), m["goal"])
+        bimnav.plan(grid, (6.2, 2.0), m["goal"])
     with pytest.raises(MissionError, match="off the map"):
         bimnav.plan(grid, (-50, 0), m["goal"])
     with pytest.raises(MissionError, match="robot radius"):

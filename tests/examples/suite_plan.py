@@ -51,9 +51,39 @@ def plan_cut(mesh: trimesh.Trimesh, z: float) -> shapely.Geometry:
 
 
 def band_footprint(mesh: trimesh.Trimesh, z_low: float, z_high: float) -> shapely.Geometry:
-    """What a robot moving between ``z_low`` and ``z_high`` bumps into: the union of plan cuts."""
-    heights = np.linspace(z_low, z_high, 9)
+    """What a robot moving between ``z_low`` and ``z_high`` bumps into: the union of plan cuts.
+
+    Cuts at 9 evenly spaced heights and just below and above every vertex height inside the band:
+    a section only changes shape at a vertex height, so thin horizontal parts (the chair's 3 cm
+    seat at 0.42-0.45 m) cannot fall between two samples.
+    """
+    levels = np.unique(np.round(mesh.vertices[:, 2], 6))
+    levels = levels[(levels > z_low) & (levels < z_high)]
+    heights = np.concatenate([np.linspace(z_low, z_high, 9), levels - 1e-4, levels + 1e-4])
+    heights = np.unique(np.clip(heights, z_low, z_high))
     return unary_union([plan_cut(mesh, float(z)) for z in heights])
+
+
+def outline(mesh: trimesh.Trimesh) -> shapely.Geometry:
+    """The plan outline of ``mesh`` at any height: the convex hull of its vertices seen from above."""
+    return shapely.MultiPoint(mesh.vertices[:, :2]).convex_hull
+
+
+def oriented_rectangle(geometry: shapely.Geometry) -> tuple[float, float, float]:
+    """Short side, long side and heading of the long side (degrees in [-90, 90)) of the
+    minimum rotated rectangle around ``geometry`` -- a size that does not depend on rotation."""
+    rect = shapely.minimum_rotated_rectangle(geometry)
+    edges = np.diff(np.asarray(rect.exterior.coords)[:3], axis=0)
+    lengths = np.hypot(*edges.T)
+    dx, dy = edges[int(np.argmax(lengths))]
+    heading = (math.degrees(math.atan2(dy, dx)) + 90.0) % 180.0 - 90.0
+    return float(lengths.min()), float(lengths.max()), heading
+
+
+def angle_between_axes(a: float, b: float, period: float = 180.0) -> float:
+    """Smallest difference (degrees) between two axis directions, which repeat every ``period``."""
+    d = (a - b) % period
+    return min(d, period - d)
 
 
 def rasterise(geometry: shapely.Geometry, extent: tuple[float, float, float, float], resolution: float) -> np.ndarray:

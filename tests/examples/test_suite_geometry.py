@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import math
+
 import ifcopenshell.util.element as element_util
+import ifcopenshell.util.placement as placement_util
 import numpy as np
 import pytest
 import shapely
 from shapely.geometry import Point, box
 
-from suite_plan import plan_cut
+from suite_plan import angle_between_axes, oriented_rectangle, outline, plan_cut
 
 
 def test_every_product_with_a_body_is_triangulated_without_errors(scenario):
@@ -68,16 +71,28 @@ def test_walls_holding_doors_have_their_openings_cut(scenario):
         assert door_mesh.bounds[1][2] == pytest.approx(2.134 + 0.035, abs=0.01)
 
 
+def placement_heading(entity) -> float:
+    """The heading (degrees, CCW from +x) of an object's local x axis, read from its IFC placement."""
+    matrix = placement_util.get_local_placement(entity.ObjectPlacement)
+    return math.degrees(math.atan2(matrix[1][0], matrix[0][0]))
+
+
 def test_chair_is_seen_as_four_legs_at_robot_height(scenario):
     (chair,) = scenario.model.by_type("IfcFurniture")
     mesh = scenario.mesh(chair)
     legs = plan_cut(mesh, 0.2)
     assert legs.geom_type == "MultiPolygon" and len(legs.geoms) == 4
     assert all(leg.area == pytest.approx(0.03 * 0.03, rel=1e-3) for leg in legs.geoms)
+    # The legs stand at the corners of a 0.44 x 0.43 m rectangle, whatever the chair's heading.
+    centres = shapely.MultiPoint([leg.centroid for leg in legs.geoms])
+    spacing = oriented_rectangle(centres)
+    assert spacing[:2] == pytest.approx((0.43, 0.44), abs=1e-3)
     seat = plan_cut(mesh, 0.44)
     assert seat.geom_type == "Polygon" and seat.area == pytest.approx(0.50 * 0.52, rel=1e-3)
-    extents = np.sort(mesh.extents[:2])
-    assert extents == pytest.approx([0.50, 0.55], abs=0.02)
+    # Sizes as an oriented footprint: the chair may be turned, so an axis-aligned box would be too big.
+    short, long, heading = oriented_rectangle(outline(mesh))
+    assert (short, long) == pytest.approx((0.50, 0.55), abs=0.02)
+    assert angle_between_axes(heading, placement_heading(chair) + 90.0) < 1.0  # the back is along local y
     assert mesh.bounds[1][2] == pytest.approx(0.85)
 
 
@@ -88,9 +103,12 @@ def test_chair_is_seen_as_four_legs_at_robot_height(scenario):
 def test_robot_and_grinder_are_sized_like_the_real_things(scenario, family, size):
     (obj,) = [e for e in scenario.model.by_type("IfcBuildingElementProxy") if element_util.get_type(e).Name == family]
     mesh = scenario.mesh(obj)
-    assert [*np.sort(mesh.extents[:2]), mesh.extents[2]] == pytest.approx(size, abs=0.02)
+    short, long, heading = oriented_rectangle(outline(mesh))
+    assert [short, long, mesh.extents[2]] == pytest.approx(size, abs=0.02)
+    # The long side follows the heading in the IFC placement (the machine's local x axis).
+    assert angle_between_axes(heading, placement_heading(obj)) < 1.0
     assert mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-3)  # stands on the floor (wheels are tessellated)
     # At robot height a wheeled machine shows several separate parts (wheels, body), not one box.
     low = plan_cut(mesh, 0.05)
     assert low.geom_type == "MultiPolygon" and len(low.geoms) >= 2
-    assert low.area < 0.8 * mesh.extents[0] * mesh.extents[1]
+    assert low.area < 0.8 * short * long

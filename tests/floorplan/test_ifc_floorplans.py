@@ -244,6 +244,29 @@ def test_millimetre_model_gives_a_grid_in_metres(scenes):
     assert plan == pytest.approx(quantity, rel=0.01)
 
 
+def test_second_floor_plan_reuses_the_cut_footprints(shared_ifc, tmp_path, monkeypatch):
+    monkeypatch.setenv("BIMNAV_CACHE_DIR", str(tmp_path))
+    from bimnav.floorplan import section
+
+    calls = []
+    real = section.band_footprint
+    monkeypatch.setattr(section, "band_footprint", lambda *a: calls.append(1) or real(*a))
+    scene = load_ifc(shared_ifc["3rooms"], progress=False)
+    first = floorplan(scene)
+    cut = len(calls)
+    assert cut > 20 and list((tmp_path / "footprints").glob("*.npz"))
+    second = floorplan(scene)
+    assert len(calls) == cut  # nothing cut again
+    np.testing.assert_array_equal(first.walkable, second.walkable)
+    np.testing.assert_array_equal(first.labels, second.labels)
+    floorplan(scene, band=Band(height=0.5))  # another band is another entry
+    assert len(calls) > cut
+    uncached = load_ifc(shared_ifc["3rooms"], progress=False, cache=False)
+    before = len(calls)
+    np.testing.assert_array_equal(floorplan(uncached).walkable, first.walkable)
+    assert len(calls) > before  # cache=False is honoured by the floor plan too
+
+
 def test_unsupported_storey_with_nothing_to_walk_on(scenes):
     with pytest.raises(StoreyError, match="no walkable area"):
         floorplan(scenes("duplex"), storey="T/FDN")

@@ -44,16 +44,6 @@ def _key(meshes: Sequence[Mesh], tag: str) -> str:
 def cached_footprints(meshes: Sequence[Mesh], tag: str, compute: Callable[[Mesh], object]) -> list:
     """``[compute(m) for m in meshes]``, read from / written to the cache under ``tag`` (e.g. the band).
 
-    Examples
-    --------
-    >>> import trimesh, tempfile, os
-    >>> os.environ["BIMNAV_CACHE_DIR"] = tempfile.mkdtemp()
-    >>> box = trimesh.creation.box(extents=(1, 1, 1))
-    >>> calls = []
-    >>> f = lambda m: calls.append(1) or shapely.box(0, 0, 1, 1)
-    >>> _ = cached_footprints([Mesh(box.vertices, box.faces)], "band", f)
-    >>> cached_footprints([Mesh(box.vertices, box.faces)], "band", f)[0].area, len(calls)
-    (1.0, 1)
     """
     if not meshes:
         return []

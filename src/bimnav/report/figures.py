@@ -18,6 +18,8 @@ from .files import atomic_path  # noqa: E402
 
 PATH_COLOURS = ("#1f77b4", "#2ca02c", "#9467bd", "#d62728", "#ff7f0e", "#17becf")
 DANGER_CMAP = plt.get_cmap("YlOrRd")
+#: tab20 without its greens, which are kept for open (passable) doors
+CLASS_COLOURS = tuple(plt.get_cmap("tab20")(k) for k in range(20) if k not in (4, 5))
 
 
 def _base(ax, grid: Grid) -> None:
@@ -64,7 +66,6 @@ def draw_objects_by_class(ax, grid: Grid) -> None:
     _base(ax, grid)
     names = [o.ifc_class or o.family for o in grid.objects]
     classes = sorted({names[i] for i in np.unique(grid.labels[grid.labels >= 0]).tolist()})
-    palette = plt.get_cmap("tab20")
     index = {c: k for k, c in enumerate(classes)}
     lut = np.array([index.get(n, -1) for n in names] + [-1], dtype=float)
     values = np.where(grid.labels >= 0, lut[np.clip(grid.labels, 0, len(grid.objects))], np.nan)
@@ -73,9 +74,9 @@ def draw_objects_by_class(ax, grid: Grid) -> None:
     for i in grid.metadata.get("open_door_ids", []):
         door |= grid.labels == i
     ax.imshow(np.ma.masked_invalid(np.where(door, np.nan, values)), cmap=ListedColormap(
-        [palette(k % 20) for k in range(max(1, len(classes)))]), vmin=-0.5, vmax=max(1, len(classes)) - 0.5,
-        extent=grid.extent, interpolation="nearest")
-    handles = [Patch(color=palette(index[c] % 20), label=c) for c in classes]
+        [CLASS_COLOURS[k % len(CLASS_COLOURS)] for k in range(max(1, len(classes)))]), vmin=-0.5,
+        vmax=max(1, len(classes)) - 0.5, extent=grid.extent, interpolation="nearest")
+    handles = [Patch(color=CLASS_COLOURS[index[c] % len(CLASS_COLOURS)], label=c) for c in classes]
     if door.any():
         ax.imshow(np.ma.masked_where(~door, door.astype(float)), cmap=ListedColormap(["#7fd37f"]),
                   extent=grid.extent, interpolation="nearest", alpha=0.8)

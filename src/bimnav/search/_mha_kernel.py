@@ -1,7 +1,7 @@
 """The compiled Multi-Heuristic A* loops (shared and independent), after Aine et al. 2016.
 
 Queue 0 is the anchor, keyed ``g + w1 * h0`` with the consistent geometric h0;
-queue i >= 1 is keyed ``g + w1 * hs[i - 1]`` with an inadmissible per-cell
+queue i >= 1 is keyed ``g + w1 * hs[:, i - 1]`` with an inadmissible per-cell
 heuristic. Each turn of the round-robin over i = 1..n:
 
 1. stop with the goal if ``g(goal) <= w2 * OPEN_0.MinKey()`` (then
@@ -48,11 +48,11 @@ def _smha_live_key(heaps, q, i, g, hs, w1, in_anchor, closed_anchor, closed_inad
     else:
         if closed_inad[s] or closed_anchor[s]:
             return np.nan
-        key = g[s] + w1 * hs[q - 1, s]
+        key = g[s] + w1 * hs[s, q - 1]
     return key if order_key(key) == heaps[q, i, 0] else np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _smha_min_key(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
                   anchor_kind, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
     """Drop dead entries from the top of SMHA* queue ``q``; return its minimum key (inf if empty)."""
@@ -120,7 +120,7 @@ def smhastar_run(
     Returns ``(status, turn, expansions)``; ``turn`` is the inadmissible queue whose
     turn it is (1..n), to resume the round-robin.
     """
-    n_inad = hs.shape[0]
+    n_inad = hs.shape[1]
     step, vertical, horizontal, drow, dcol = neighbour_offsets(width)
     goal_row = goal // width
     goal_col = goal - goal_row * width
@@ -147,6 +147,7 @@ def smhastar_run(
         queue = turn if min_turn <= w2 * min_anchor else 0
         turn = turn + 1 if turn < n_inad else 1
         s = heaps[queue, 0, 1] & CELL_MASK
+        sizes[queue] = pop(heaps, queue, sizes[queue])
         if queue == 0:
             closed_anchor[s] = True
         else:
@@ -182,7 +183,7 @@ def smhastar_run(
                 in_anchor[t] = True
                 if not closed_inad[t]:
                     for j in range(1, n_inad + 1):
-                        key_j = candidate + w1 * hs[j - 1, t]
+                        key_j = candidate + w1 * hs[t, j - 1]
                         if key_j <= w2 * key0:
                             sizes[j] = push(heaps, j, sizes[j], order_key(key_j), item)
             elif candidate < g[t]:
@@ -190,7 +191,7 @@ def smhastar_run(
                 parent[t] = s
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _imha_min_key(heaps, sizes, q, g, hs, w1, closed, width, anchor_kind, goal_row, goal_col,
                   diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
     """Drop dead entries from the top of IMHA* queue ``q``; return its minimum key (inf if empty)."""
@@ -200,7 +201,7 @@ def _imha_min_key(heaps, sizes, q, g, hs, w1, closed, width, anchor_kind, goal_r
             if q == 0:
                 key = g[0, s] + w1 * _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost)
             else:
-                key = g[q, s] + w1 * hs[q - 1, s]
+                key = g[q, s] + w1 * hs[s, q - 1]
             if order_key(key) == heaps[q, 0, 0]:
                 return key
         sizes[q] = pop(heaps, q, sizes[q])
@@ -236,7 +237,7 @@ def imhastar_run(
     Returns ``(status, turn, expansions, winner)`` with ``winner`` the search whose
     path reached the goal.
     """
-    n_inad = hs.shape[0]
+    n_inad = hs.shape[1]
     step, vertical, horizontal, drow, dcol = neighbour_offsets(width)
     goal_row = goal // width
     goal_col = goal - goal_row * width
@@ -283,5 +284,5 @@ def imhastar_run(
                             anchor_kind, row + drow[k], col + dcol[k], goal_row, goal_col, diagonal_cost
                         )
                     else:
-                        key = candidate + w1 * hs[queue - 1, t]
+                        key = candidate + w1 * hs[t, queue - 1]
                     sizes[queue] = push(heaps, queue, sizes[queue], order_key(key), tie_item(candidate, t))

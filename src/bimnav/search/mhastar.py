@@ -129,9 +129,9 @@ def mhastar(
     free = padded_flat(mask)
     width = mask.shape[1] + 2
     start_i, goal_i = flat_index(start_rc, width), flat_index(goal_rc, width)
-    hs = np.empty((len(heuristics), free.size), dtype=np.float64)
+    hs = np.empty((free.size, len(heuristics)), dtype=np.float64)  # one cache line per cell for all guides
     for i, h in enumerate(heuristics):
-        hs[i] = np.pad(per_cell_array(h, mask, f"heuristics[{i}]"), 1).ravel()
+        hs[:, i] = np.pad(per_cell_array(h, mask, f"heuristics[{i}]"), 1).ravel()
     h_start = _anchor_value(start_rc, goal_rc, kind, diag)
     run = _shared if variant == "shared" else _independent
     status, expansions, _, parent = run(free, width, start_i, goal_i, diag, kind, hs, w1f, w2f,
@@ -176,13 +176,13 @@ def _shared(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, 
     in_anchor = np.zeros(n, dtype=bool)
     closed_anchor = np.zeros(n, dtype=bool)
     closed_inad = np.zeros(n, dtype=bool)
-    queues = hs.shape[0] + 1
+    queues = hs.shape[1] + 1
     state = {"heaps": new_heaps(queues, initial_capacity(n)), "sizes": np.zeros(queues, np.int64), "turn": 1, "expansions": 0}
     g[start] = 0.0
     in_anchor[start] = True
     state["sizes"][0] = push_value(state["heaps"], 0, 0, w1 * h_start, 0.0, start)
     for q in range(1, queues):
-        state["sizes"][q] = push_value(state["heaps"], q, 0, w1 * hs[q - 1, start], 0.0, start)
+        state["sizes"][q] = push_value(state["heaps"], q, 0, w1 * hs[start, q - 1], 0.0, start)
 
     def step(stop_at: int) -> tuple[int, int]:
         while True:
@@ -201,7 +201,7 @@ def _shared(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, 
 def _independent(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, cap, budget):
     """Drive the IMHA* kernel; return (status, expansions, g(goal), parent) of the winning search."""
     n = free.size
-    queues = hs.shape[0] + 1
+    queues = hs.shape[1] + 1
     g = np.full((queues, n), np.inf)
     parent = np.full((queues, n), -1, dtype=np.int32)
     closed = np.zeros((queues, n), dtype=bool)
@@ -210,7 +210,7 @@ def _independent(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_st
     g[:, start] = 0.0
     state["sizes"][0] = push_value(state["heaps"], 0, 0, w1 * h_start, 0.0, start)
     for q in range(1, queues):
-        state["sizes"][q] = push_value(state["heaps"], q, 0, w1 * hs[q - 1, start], 0.0, start)
+        state["sizes"][q] = push_value(state["heaps"], q, 0, w1 * hs[start, q - 1], 0.0, start)
 
     def step(stop_at: int) -> tuple[int, int]:
         while True:
