@@ -30,34 +30,44 @@ RATIOS = [
 ]
 
 
-def time_planner(run, repeat: int) -> dict:
-    """Warm up once, then time ``repeat`` runs."""
-    found, length, expansions = run()
-    times = []
+def time_planners(runs: dict, repeat: int) -> dict[str, dict]:
+    """Warm each planner up once, then time ``repeat`` rounds, every planner once per round.
+
+    Interleaving the planners spreads any load from other processes over all of
+    them, so ratios of medians from one run stay fair on a shared machine.
+    """
+    first = {name: run() for name, run in runs.items()}
+    times: dict[str, list[float]] = {name: [] for name in runs}
     for _ in range(repeat):
-        t = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - t)
+        for name, run in runs.items():
+            t = time.perf_counter()
+            run()
+            times[name].append(time.perf_counter() - t)
     return {
-        "median_s": statistics.median(times),
-        "min_s": min(times),
-        "found": bool(found),
-        "length": float(length),
-        "expansions": int(expansions),
+        name: {
+            "median_s": statistics.median(times[name]),
+            "min_s": min(times[name]),
+            "found": bool(first[name][0]),
+            "length": float(first[name][1]),
+            "expansions": int(first[name][2]),
+        }
+        for name in runs
     }
 
 
 def bench_case(case: Case, repeat: int, dijkstra_max: int, emit) -> list[dict]:
     inputs = inputs_for(case)
     inputs.extra["dijkstra_max"] = dijkstra_max
-    rows = []
+    runs, models = {}, {}
     for planner in PLANNERS:
         run = planner.prepare(case, inputs)
         if run is None:
             print(f"note: {planner.name} skipped on {case.name}", file=sys.stderr)
             continue
-        row = {"kind": "plan", "case": case.name, "planner": planner.name, "model": planner.model,
-               **time_planner(run, repeat)}  # fmt: skip
+        runs[planner.name], models[planner.name] = run, planner.model
+    rows = []
+    for name, timing in time_planners(runs, repeat).items():
+        row = {"kind": "plan", "case": case.name, "planner": name, "model": models[name], **timing}
         rows.append(row)
         emit(row)
     optimum = {r["model"]: r["length"] for r in rows if r["planner"].startswith("scipy-dijkstra")}

@@ -16,6 +16,30 @@ IFC_MODELS = {
 }
 
 
+@pytest.fixture(scope="session", autouse=True)
+def isolated_cache(tmp_path_factory):
+    """One geometry / answer cache for the whole test session, never the user's cache folder."""
+    mp = pytest.MonkeyPatch()
+    mp.setenv("BIMNAV_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "bimnav-cache"))
+    yield
+    mp.undo()
+
+
+@pytest.fixture(scope="session")
+def scenes(shared_ifc):
+    """``scenes(key)``: the shared model ``key`` loaded once per session (no progress output)."""
+    from bimnav.io.ifc import load_ifc
+
+    loaded = {}
+
+    def get(key):
+        if key not in loaded:
+            loaded[key] = load_ifc(shared_ifc[key], progress=False)
+        return loaded[key]
+
+    return get
+
+
 @pytest.fixture(scope="session")
 def shared_ifc() -> dict[str, Path]:
     missing = [str(p) for p in IFC_MODELS.values() if not p.exists()]

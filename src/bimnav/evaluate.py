@@ -13,6 +13,7 @@ from scipy import ndimage
 from .compare import VARIANTS, Variant, ratios, run_variants
 from .errors import BimnavError, StoreyError
 from .fields import FieldParams
+from .floorplan.build import plan_area
 from .floorplan.inflate import clearance_map
 from .floorplan.rasterize import rasterize
 from .grid import Grid
@@ -37,21 +38,11 @@ class Evaluation:
                 "mission_results": self.missions, "failure_details": self.failures}
 
 
-def _space_footprint(obj: SceneObject):
-    if obj.footprint is not None:
-        return obj.footprint
-    if obj.mesh is not None:
-        from .floorplan.section import plan_footprint
-
-        return plan_footprint(obj.mesh)
-    return None
-
-
 def region_masks(grid: Grid, spaces: Sequence[SceneObject], traversable: np.ndarray) -> list[tuple[str, np.ndarray]]:
     """Traversable cells of each space (by name), largest first; without spaces, the connected regions."""
     out = []
     for s in spaces:
-        geom = _space_footprint(s)
+        geom = plan_area(s)
         if geom is None or geom.is_empty:
             continue
         mask = rasterize(geom, grid.origin, grid.shape, grid.resolution) & traversable

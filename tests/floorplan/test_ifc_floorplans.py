@@ -24,25 +24,6 @@ from bimnav.io.ifc import load_ifc
 ROBOT_RADIUS = 0.15
 
 
-@pytest.fixture(scope="module", autouse=True)
-def shared_cache(tmp_path_factory):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("BIMNAV_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "bimnav-cache"))
-    yield
-    mp.undo()
-
-
-@pytest.fixture(scope="module")
-def scenes(shared_ifc):
-    loaded = {}
-
-    def get(key):
-        if key not in loaded:
-            loaded[key] = load_ifc(shared_ifc[key], progress=False)
-        return loaded[key]
-
-    return get
-
 
 def room_components(scene, grid, radius: float = ROBOT_RADIUS) -> dict[str, int | None]:
     """Space name -> id of the free (inflated, 8-connected) component that fills most of it."""

@@ -11,14 +11,6 @@ from bimnav.errors import InputError, UnsupportedFormatError
 from bimnav.io import load
 
 
-@pytest.fixture(scope="module", autouse=True)
-def shared_cache(tmp_path_factory):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("BIMNAV_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "bimnav-cache"))
-    yield
-    mp.undo()
-
-
 @pytest.fixture()
 def good_bytes(shared_ifc) -> bytes:
     return shared_ifc["3rooms"].read_bytes()

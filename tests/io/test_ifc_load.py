@@ -18,26 +18,6 @@ from bimnav.io import load
 from bimnav.io.ifc import load_ifc
 
 
-@pytest.fixture(scope="module", autouse=True)
-def shared_cache(tmp_path_factory):
-    """One geometry cache for the whole test session, outside the user's cache folder."""
-    mp = pytest.MonkeyPatch()
-    mp.setenv("BIMNAV_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "bimnav-cache"))
-    yield
-    mp.undo()
-
-
-@pytest.fixture(scope="module")
-def scenes(shared_ifc):
-    loaded = {}
-
-    def get(key):
-        if key not in loaded:
-            loaded[key] = load_ifc(shared_ifc[key], progress=False)
-        return loaded[key]
-
-    return get
-
 
 STOREYS = {
     "fzk": [("Erdgeschoss", 0.0), ("Dachgeschoss", 2.7)],

@@ -21,14 +21,6 @@ from bimnav.io.mesh import load_mesh
 Z_UP_TO_GLTF = np.array([[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]], float)
 
 
-@pytest.fixture(scope="module", autouse=True)
-def shared_cache(tmp_path_factory):
-    mp = pytest.MonkeyPatch()
-    mp.setenv("BIMNAV_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "bimnav-cache"))
-    yield
-    mp.undo()
-
-
 def _export_with_ifcopenshell(ifc_path, out_path) -> None:
     import ifcopenshell
     import ifcopenshell.geom

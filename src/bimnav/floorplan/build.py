@@ -132,7 +132,7 @@ def _overlaps(z_range: tuple[float, float], z_lo: float, z_hi: float) -> bool:
     return z_range[1] >= z_lo and z_range[0] <= z_hi
 
 
-def _plan(obj: SceneObject):
+def plan_area(obj: SceneObject):
     """The whole plan area of an object (spaces, slabs, door passages)."""
     if obj.footprint is not None:
         return obj.footprint
@@ -176,7 +176,7 @@ def widen_through_wall(geom, extra: float):
 def _door_passage(obj: SceneObject, z_lo: float, z_hi: float, extra: float):
     """Where an open door lets the robot through: its opening (footprint), else its own plan,
     lengthened across the wall by ``extra`` metres."""
-    geom = _plan(obj) if obj.footprint is not None else _band_footprint(obj, z_lo, z_hi) or _plan(obj)
+    geom = plan_area(obj) if obj.footprint is not None else _band_footprint(obj, z_lo, z_hi) or plan_area(obj)
     return widen_through_wall(geom, extra) if _valid(geom) else geom
 
 
@@ -216,7 +216,7 @@ def _on_supporting_slabs(scene: Scene, space_geoms: list, floor_z: float) -> tup
             continue
         zr = _mesh_z_range(o)
         if zr is not None and floor_z - SUPPORT_BELOW <= zr[1] <= floor_z + SUPPORT_ABOVE:
-            geom = _plan(o)
+            geom = plan_area(o)
             if _valid(geom):
                 support.append(geom)
     if not support:
@@ -273,7 +273,7 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
 
     spaces = [o for o in objects if o.role == "space"]
     areas = spaces or [o for o in objects if o.role == "slab"]
-    area_geoms = [g for g in (_plan(o) for o in areas) if _valid(g)]
+    area_geoms = [g for g in (plan_area(o) for o in areas) if _valid(g)]
     if not area_geoms:
         where = f"storey {storey_name!r}" if chosen else "the scene"
         raise StoreyError(f"{where} has no walkable area (no spaces, slabs or floor polygons)",
@@ -302,7 +302,7 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
     blocking: list[tuple[SceneObject, object]] = []
     for o, geom in zip(candidates, cut, strict=True):
         if o.role == "stair" and _valid(geom):
-            geom = _plan(o)  # a ground robot neither climbs a stair nor drives under it
+            geom = plan_area(o)  # a ground robot neither climbs a stair nor drives under it
         if o.role == "door" and o.mesh is not None and _valid(o.footprint):
             geom = shapely.union(geom, o.footprint) if _valid(geom) else o.footprint  # the whole opening
         if _valid(geom):

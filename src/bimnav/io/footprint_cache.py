@@ -9,8 +9,6 @@ band, stored as WKB beside the IFC geometry cache (``.../bimnav/footprints``, or
 from __future__ import annotations
 
 import hashlib
-import os
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -18,18 +16,13 @@ import numpy as np
 import shapely
 
 from ..scene import Mesh
-from .ifc_cache import CACHE_ENV
+from .._cache import cache_folder, write_atomic
 
 FORMAT_VERSION = 1
 
 
 def footprint_dir() -> Path:
-    root = os.environ.get(CACHE_ENV)
-    if root:
-        return Path(root) / "footprints"
-    import platformdirs
-
-    return Path(platformdirs.user_cache_dir("bimnav")) / "footprints"
+    return cache_folder("footprints")
 
 
 def _key(meshes: Sequence[Mesh], tag: str) -> str:
@@ -78,14 +71,4 @@ def _write(path: Path, geoms: list) -> None:
     blobs = [shapely.to_wkb(g) if g is not None else b"" for g in geoms]
     ends = np.cumsum([len(b) for b in blobs]).astype(np.int64)
     buffer = np.frombuffer(b"".join(blobs), dtype=np.uint8)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".part", dir=path.parent)
-    except OSError:
-        return  # an unwritable cache only costs time
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, wkb=buffer, ends=ends)
-        os.replace(tmp, path)
-    except OSError:
-        Path(tmp).unlink(missing_ok=True)
+    write_atomic(path, lambda fh: np.savez(fh, wkb=buffer, ends=ends))

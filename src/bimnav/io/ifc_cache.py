@@ -10,27 +10,22 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .._cache import CACHE_ENV, cache_folder, write_atomic
 from ..scene import Mesh
 
-CACHE_ENV = "BIMNAV_CACHE_DIR"
+__all__ = ["CACHE_ENV", "cache_dir", "cache_key", "file_sha256", "load_meshes", "save_meshes"]
+
 FORMAT_VERSION = 1
 
 
 def cache_dir() -> Path:
     """The folder IFC geometry is cached in (not created)."""
-    root = os.environ.get(CACHE_ENV)
-    if root:
-        return Path(root) / "ifc"
-    import platformdirs
-
-    return Path(platformdirs.user_cache_dir("bimnav")) / "ifc"
+    return cache_folder("ifc")
 
 
 def file_sha256(path: str | Path) -> str:
@@ -95,17 +90,5 @@ def save_meshes(key: str, meshes: dict[int, Mesh]) -> Path | None:
         "verts": np.concatenate([m.vertices for m in parts]) if parts else np.zeros((0, 3)),
         "faces": (np.concatenate([m.faces for m in parts]) if parts else np.zeros((0, 3))).astype(np.int32),
     }
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{key}.", suffix=".part", dir=folder)
-    except OSError:
-        return None  # a cache we cannot write only costs time
     target = folder / f"{key}.npz"
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **arrays)
-        os.replace(tmp, target)
-    except OSError:
-        Path(tmp).unlink(missing_ok=True)
-        return None
-    return target
+    return target if write_atomic(target, lambda fh: np.savez(fh, **arrays)) else None

@@ -27,6 +27,7 @@ NEED_ROOM, PAUSED = 10, 11
 # free heap/stack slots a kernel needs before it expands a state (one per neighbour)
 ROOM = 9
 
+
 @njit(cache=True)
 def neighbour_offsets(width):  # pragma: no cover - compiled
     """Flat offsets of the 8 neighbours, of their vertical and horizontal parts, and their row/col steps."""

@@ -101,8 +101,9 @@ def mhastar(
     >>> free = np.ones((5, 5), bool); free[1:4, 2] = False
     >>> wall_fear = np.zeros((5, 5)); wall_fear[:, 1:4] = 3.0
     >>> r = mhastar(free, (2, 0), (2, 4), [wall_fear])
-    >>> r.found, r.length <= r.bound * 6.83, r.bound
-    (True, True, 3.0)
+    >>> from bimnav.search import astar
+    >>> r.found, r.bound, r.length <= r.bound * astar(free, (2, 0), (2, 4)).length
+    (True, 3.0, True)
     """
     t0 = time.perf_counter()
     mask = as_walkable(walkable)

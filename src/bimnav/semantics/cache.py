@@ -9,22 +9,18 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
-import platformdirs
 from filelock import FileLock, Timeout
 
+from bimnav._cache import cache_folder, write_atomic
 from bimnav.semantics.base import Rating
 
 
 def cache_dir() -> Path:
     """The folder answers are cached in (not created here)."""
-    root = os.environ.get("BIMNAV_CACHE_DIR")
-    base = Path(root).expanduser() if root else Path(platformdirs.user_cache_dir("bimnav"))
-    return base / "assess"
+    return cache_folder("assess")
 
 
 def cache_key(backend: str, model: str | None, prompt_version: str, context: str | None,
@@ -64,18 +60,11 @@ class AnswerCache:
     def put(self, key: str, rating: Rating) -> bool:
         """Store ``rating`` under ``key``; returns False (and stores nothing) when the folder is unusable."""
         path = self._path(key)
+        body = json.dumps({"danger": rating.danger, "reason": rating.reason, "raw": rating.raw},
+                          ensure_ascii=False).encode("utf-8")
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
+            self.folder.mkdir(parents=True, exist_ok=True)
             with FileLock(str(self.folder / ".lock"), timeout=self.lock_timeout_s):
-                fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=".json")
-                try:
-                    with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                        json.dump({"danger": rating.danger, "reason": rating.reason, "raw": rating.raw},
-                                  fh, ensure_ascii=False)
-                    os.replace(tmp, path)
-                except BaseException:
-                    Path(tmp).unlink(missing_ok=True)
-                    raise
+                return write_atomic(path, lambda fh: fh.write(body))
         except (OSError, Timeout):
             return False
-        return True
