@@ -41,7 +41,7 @@ def office_floor(size: int, seed: int = 0) -> np.ndarray:
     Examples
     --------
     >>> a = office_floor(400); b = office_floor(400)
-    >>> a.shape, bool((a == b).all()), 0.6 < a.mean() < 0.95
+    >>> a.shape, bool((a == b).all()), bool(0.6 < a.mean() < 0.95)
     ((400, 400), True, True)
     """
     rng = np.random.default_rng(seed)

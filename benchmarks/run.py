@@ -17,7 +17,8 @@ import sys
 import time
 
 from .grids import Case, benchmark_cases
-from .planners import PLANNERS, bench_fields, inputs_for
+from .fields import bench_fields
+from .planners import PLANNERS, inputs_for
 from .probes import first_call_costs, peak_memory
 
 RATIOS = [
@@ -81,7 +82,7 @@ def bench_case(case: Case, repeat: int, dijkstra_max: int, emit) -> list[dict]:
                      "target": target}  # fmt: skip
             rows.append(ratio)
             emit(ratio)
-    rows.extend(bench_fields(case))
+    rows.extend(bench_fields(case, repeat) if case.name.startswith("office") else [])
     return rows
 
 
