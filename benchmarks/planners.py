@@ -19,6 +19,9 @@ import numpy as np
 
 from .grids import Case, apf_heuristics
 
+# The benchmark floors are drawn at 5 cm cells (rooms of 3-9 m, 0.9 m doors).
+RESOLUTION_M = 0.05
+
 Run = Callable[[], tuple[bool, float, int]]
 
 
@@ -26,8 +29,10 @@ Run = Callable[[], tuple[bool, float, int]]
 class Inputs:
     """Per-case arrays shared by the planners (built once, untimed)."""
 
-    heuristics: list[np.ndarray]
+    heuristics: list[np.ndarray]  # the pipeline's two MHA* guides on this floor
     potential: np.ndarray
+    w1: float = 1.5
+    w2: float = 1.5
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -53,8 +58,35 @@ def register(name: str, model: str = "sqrt2", note: str = "") -> Callable:
 
 
 def inputs_for(case: Case) -> Inputs:
-    heuristics, potential = apf_heuristics(case.walkable, case.goal)
-    return Inputs(heuristics, potential)
+    _, potential = apf_heuristics(case.walkable, case.goal)
+    heuristics, w1, w2 = pipeline_mha_inputs(case)
+    return Inputs(heuristics, potential, w1, w2)
+
+
+def pipeline_mha_inputs(case: Case) -> tuple[list[np.ndarray], float, float]:
+    """The MHA* guides and weights ``bimnav.plan(planner="mha")`` would use on this floor.
+
+    Timing MHA* with hand-made guides measures a search the product never runs, so
+    the guides come from the pipeline's own code and defaults: every 4-connected
+    blob of blocked cells is one object of the default danger (the uniform case,
+    ``dangers=None``), its repulsive potential ``k_rep * c * exp(-D / 0.3 m)`` is
+    smoothed with sigma 0.5 m (:func:`bimnav.fields.build_fields`), and
+    :func:`bimnav.pipeline.mha_heuristics` turns the fields into the APF guide and
+    the Euclidean + ``apf_weight`` x repulsion guide, in cells. ``w1`` and ``w2``
+    are :class:`bimnav.pipeline.SearchParams`' defaults.
+    """
+    from scipy import ndimage
+
+    from bimnav.fields import FieldParams, build_fields
+    from bimnav.pipeline import SearchParams, mha_heuristics
+
+    objects, count = ndimage.label(~case.walkable)
+    labels = objects.astype(np.int64) - 1  # -1: free floor, 0..count-1: objects
+    field_params, search_params = FieldParams(), SearchParams()
+    coefficients = {i: field_params.default_danger for i in range(count)}
+    fields = build_fields(labels, case.goal, coefficients, RESOLUTION_M, field_params)
+    heuristics = mha_heuristics(fields, case.goal, RESOLUTION_M, search_params.apf_weight)
+    return heuristics, search_params.w1, search_params.w2
 
 
 def _result(r) -> tuple[bool, float, int]:
@@ -103,11 +135,11 @@ def _pyastar2d(case: Case, inputs: Inputs) -> Run | None:
     return run
 
 
-@register("mhastar-shared", note="SMHA*, w1=2, w2=1.5, guides: APF and euclid + 0.5 * repulsion")
+@register("mhastar-shared", note="SMHA*, the pipeline's guides and weights (w1 = w2 = 1.5)")
 def _mhastar_shared(case: Case, inputs: Inputs) -> Run:
     from bimnav.search import mhastar
 
-    return lambda: _result(mhastar(case.walkable, case.start, case.goal, inputs.heuristics, 2.0, 1.5))
+    return lambda: _result(mhastar(case.walkable, case.start, case.goal, inputs.heuristics, inputs.w1, inputs.w2))
 
 
 @register("mhastar-independent", note="IMHA*, same guides and weights")
@@ -115,7 +147,7 @@ def _mhastar_independent(case: Case, inputs: Inputs) -> Run:
     from bimnav.search import mhastar
 
     return lambda: _result(
-        mhastar(case.walkable, case.start, case.goal, inputs.heuristics, 2.0, 1.5, variant="independent")
+        mhastar(case.walkable, case.start, case.goal, inputs.heuristics, inputs.w1, inputs.w2, variant="independent")
     )
 
 

@@ -10,7 +10,7 @@ import numpy as np
 from .fields import FieldParams
 from .floorplan.inflate import clearance_map
 from .grid import Grid
-from .pipeline import Plan, SearchParams, plan
+from .pipeline import Plan, SearchParams, configuration_space, plan
 
 
 @dataclass(frozen=True)
@@ -38,14 +38,16 @@ def run_variants(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float
                  variants: Sequence[Variant] = PAPER_VARIANTS, *, dangers: Mapping[str, float] | None = None,
                  robot_radius: float = 0.2, field_params: FieldParams = FieldParams(),
                  search_params: SearchParams = SearchParams(),
-                 progress: Callable[[str], None] | None = None) -> list[Plan]:
+                 progress: Callable[[str], None] | None = None, clearance: np.ndarray | None = None) -> list[Plan]:
     """Plan the same mission with each variant; ``Plan.planner`` is the variant's name.
 
     Un-weighted variants give every object the same coefficient (``field_params.default_danger``);
     danger-weighted ones use ``dangers``. Unsmoothed variants set the smoothing sigma to 0.
+    ``clearance`` (:func:`bimnav.floorplan.clearance_map` of the grid) may be passed to reuse it.
     """
-    clearance = clearance_map(grid.walkable, grid.resolution)
-    traversable = clearance > robot_radius if robot_radius > 0 else grid.walkable.copy()
+    if clearance is None:
+        clearance = clearance_map(grid.walkable, grid.resolution)
+    traversable = configuration_space(grid, clearance, robot_radius)
     plans = []
     for v in variants:
         if progress:

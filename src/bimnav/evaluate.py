@@ -17,7 +17,7 @@ from .floorplan.build import plan_area
 from .floorplan.inflate import clearance_map
 from .floorplan.rasterize import rasterize
 from .grid import Grid
-from .pipeline import SearchParams
+from .pipeline import SearchParams, configuration_space
 from .scene import SceneObject
 
 
@@ -108,7 +108,8 @@ def evaluate(grid: Grid, spaces: Sequence[SceneObject], *, missions: int = 20, s
         ``planners[name]`` has ``length_ratio`` and ``ado_ratio`` (each ``median``, ``p10``,
         ``p90`` over the missions), ``min_clearance_gain_m``, ``time_s`` and ``failures``.
     """
-    traversable = clearance_map(grid.walkable, grid.resolution) > robot_radius
+    clearance = clearance_map(grid.walkable, grid.resolution)
+    traversable = configuration_space(grid, clearance, robot_radius)
     regions = region_masks(grid, spaces, traversable)
     chosen = sample_missions(grid, regions, traversable, missions, seed)
     wanted = [VARIANTS["astar"], *[v for v in variants if v.name != "astar"]]
@@ -120,7 +121,8 @@ def evaluate(grid: Grid, spaces: Sequence[SceneObject], *, missions: int = 20, s
         t0 = time.perf_counter()
         try:
             plans = run_variants(grid, tuple(m["start"]), tuple(m["goal"]), wanted, dangers=dangers,
-                                 robot_radius=robot_radius, field_params=field_params, search_params=search_params)
+                                 robot_radius=robot_radius, field_params=field_params, search_params=search_params,
+                                 clearance=clearance)
         except BimnavError as exc:
             failures.append({**m, "error": str(exc)})
             continue

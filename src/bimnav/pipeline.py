@@ -140,6 +140,11 @@ def _nearest_free_hint(grid: Grid, traversable: np.ndarray, cell: tuple[int, int
     return f"the nearest free point is ({x:.2f}, {y:.2f})"
 
 
+def configuration_space(grid: Grid, clearance: np.ndarray, robot_radius: float) -> np.ndarray:
+    """Cells where the centre of a round robot of ``robot_radius`` metres may be."""
+    return clearance > robot_radius if robot_radius > 0 else grid.walkable.copy()
+
+
 def mission_cells(grid: Grid, traversable: np.ndarray, start_xy: tuple[float, float],
                   goal_xy: tuple[float, float]) -> tuple[tuple[int, int], tuple[int, int]]:
     """Start and goal cells, checked: on the map, on free floor, reachable by the robot."""
@@ -220,10 +225,10 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
         raise InputError(f"unknown planner {planner!r}", f"choose one of {', '.join(PLANNERS)}")
     if not (np.isfinite(robot_radius) and 0 <= robot_radius <= 10):
         raise InputError(f"robot radius must be between 0 and 10 m, got {robot_radius!r}")
-    if traversable is None:
-        traversable = clearance_map(grid.walkable, grid.resolution) > robot_radius if robot_radius > 0 else grid.walkable
     if clearance is None:
         clearance = clearance_map(grid.walkable, grid.resolution)
+    if traversable is None:
+        traversable = configuration_space(grid, clearance, robot_radius)
     start, goal = mission_cells(grid, traversable, start_xy, goal_xy)
     coefficients = object_coefficients(grid, dangers, field_params.default_danger, field_params.boundary_danger)
     common = dict(allow_corner_cutting=search_params.allow_corner_cutting,

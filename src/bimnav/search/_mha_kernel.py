@@ -15,6 +15,14 @@ Lazy deletion: a queue entry is live only if its key still equals the state's
 current key in that queue (the key is recomputed bit-for-bit from g) and the state
 may still be in that queue. Like the A* kernel these return ``NEED_ROOM`` /
 ``PAUSED`` to their Python driver instead of growing arrays or reading clocks.
+
+Performance note: the loops that drop dead entries from a queue top run a few
+times per expansion, so they are written out in the kernels instead of living in
+``inline="always"`` helpers. Numba inlines such helpers at the IR level and then
+cannot prune the reference-count updates of their array arguments across the
+helper's loop: every turn of the loop did about a dozen atomic NRT_incref /
+NRT_decref calls, half of SMHA*'s run time on the benchmark floors. Loop-free
+helpers (the liveness tests, ``push``/``pop``) inline without that cost.
 """
 
 from __future__ import annotations
@@ -30,6 +38,28 @@ _DEAD_RATIO = 4
 _COMPACT_MIN = 4096
 
 
+@njit(cache=True)
+def fill_guide(hs, i, values, walkable):  # pragma: no cover - compiled
+    """Write guide ``values`` into ``hs[:, :, i]`` (padded: a ring of zeros), 0 on blocked cells.
+
+    Returns False if a walkable cell holds NaN or inf (the caller then raises the
+    error of :func:`bimnav.search._common.per_cell_array`).
+    """
+    rows, cols = walkable.shape
+    ok = True
+    for c in range(cols + 2):
+        hs[0, c, i] = 0.0
+        hs[rows + 1, c, i] = 0.0
+    for r in range(rows):
+        hs[r + 1, 0, i] = 0.0
+        hs[r + 1, cols + 1, i] = 0.0
+        for c in range(cols):
+            v = np.float64(values[r, c]) if walkable[r, c] else 0.0
+            ok &= np.isfinite(v)
+            hs[r + 1, c + 1, i] = v
+    return ok
+
+
 @njit(cache=True, inline="always")
 def _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost):  # pragma: no cover - compiled
     row = s // width
@@ -37,32 +67,25 @@ def _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost):  # prag
 
 
 @njit(cache=True, inline="always")
-def _smha_live_key(heaps, q, i, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
-                   anchor_kind, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
-    """The key of entry ``i`` of SMHA* queue ``q`` if it is live, else NaN."""
-    s = heaps[q, i, 1] & CELL_MASK
-    if q == 0:
-        if not in_anchor[s]:
-            return np.nan
-        key = g[s] + w1 * _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost)
-    else:
-        if closed_inad[s] or closed_anchor[s]:
-            return np.nan
-        key = g[s] + w1 * hs[s, q - 1]
-    return key if order_key(key) == heaps[q, i, 0] else np.nan
+def _smha_anchor_key(s, g, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost):  # pragma: no cover - compiled
+    """The anchor key ``g + w1 * h0`` of state ``s``."""
+    return g[s] + w1 * _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost)
 
 
 @njit(cache=True, inline="always")
-def _smha_min_key(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
-                  anchor_kind, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
-    """Drop dead entries from the top of SMHA* queue ``q``; return its minimum key (inf if empty)."""
-    while sizes[q] > 0:
-        key = _smha_live_key(heaps, q, 0, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
-                             anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
-        if not np.isnan(key):
-            return key
-        sizes[q] = pop(heaps, q, sizes[q])
-    return np.inf
+def _smha_live_key(heaps, q, i, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+                   anchor_kind, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
+    """The key of entry ``i`` of SMHA* queue ``q`` if it is live, else NaN (one exit: see the module note)."""
+    s = heaps[q, i, 1] & CELL_MASK
+    key = np.nan
+    if q == 0:
+        if in_anchor[s]:
+            key = _smha_anchor_key(s, g, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost)
+    elif not (closed_inad[s] or closed_anchor[s]):
+        key = g[s] + w1 * hs[s, q - 1]
+    if order_key(key) != heaps[q, i, 0]:
+        key = np.nan
+    return key
 
 
 @njit(cache=True)
@@ -86,6 +109,15 @@ def _smha_compact(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_i
     heapify(heaps, q, kept)
 
 
+@njit(cache=True, inline="always")
+def _largest(sizes):  # pragma: no cover - compiled
+    """``sizes.max()`` without a call into numba's array reductions (which cost two NRT calls a turn)."""
+    biggest = sizes[0]
+    for q in range(1, sizes.size):
+        biggest = max(biggest, sizes[q])
+    return biggest
+
+
 @njit(cache=True)
 def smhastar_run(
     free,
@@ -94,6 +126,7 @@ def smhastar_run(
     diagonal_cost,
     anchor_kind,
     hs,
+    turn_queue,
     w1,
     w2,
     allow_corner_cutting,
@@ -117,10 +150,18 @@ def smhastar_run(
     if closed; unless CLOSED_anchor it re-enters the anchor, and unless also
     CLOSED_inad it enters each queue i whose key is within ``w2`` of its anchor key.
 
-    Returns ``(status, turn, expansions)``; ``turn`` is the inadmissible queue whose
-    turn it is (1..n), to resume the round-robin.
+    ``hs`` holds one column per *distinct* guide and queue ``q >= 1`` is keyed by
+    column ``q - 1``; the round-robin runs over the caller's guides, turn ``i``
+    (1..n) using queue ``turn_queue[i]``. Two bit-identical guides would keep two
+    queues with the same live entries in the same order, so sharing one queue
+    expands exactly the same states and halves the heap work (the pipeline's two
+    default guides coincide).
+
+    Returns ``(status, turn, expansions)``; ``turn`` is the guide whose turn it is
+    (1..n), to resume the round-robin.
     """
-    n_inad = hs.shape[1]
+    n_inad = hs.shape[1]  # distinct guides = inadmissible queues
+    n_turns = turn_queue.size - 1
     step, vertical, horizontal, drow, dcol = neighbour_offsets(width)
     goal_row = goal // width
     goal_col = goal - goal_row * width
@@ -134,18 +175,35 @@ def smhastar_run(
             if sizes[q] > limit:
                 _smha_compact(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
                               anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
-        min_anchor = _smha_min_key(heaps, sizes, 0, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
-                                   anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
+        # OPEN_0.MinKey(): drop dead anchor tops (written out here: see the module note)
+        min_anchor = np.inf
+        while sizes[0] > 0:
+            s = heaps[0, 0, 1] & CELL_MASK
+            if in_anchor[s]:
+                key = _smha_anchor_key(s, g, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost)
+                if order_key(key) == heaps[0, 0, 0]:
+                    min_anchor = key
+                    break
+            sizes[0] = pop(heaps, 0, sizes[0])
         if g[goal] <= w2 * min_anchor:  # also when the anchor is empty (inf) and the goal was reached
             return (OK if g[goal] < np.inf else NO_PATH), turn, expansions
-        if sizes.max() + ROOM > capacity:
+        if _largest(sizes) + ROOM > capacity:
             return NEED_ROOM, turn, expansions
         if expansions >= stop_at:
             return PAUSED, turn, expansions
-        min_turn = _smha_min_key(heaps, sizes, turn, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
-                                 anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
-        queue = turn if min_turn <= w2 * min_anchor else 0
-        turn = turn + 1 if turn < n_inad else 1
+        # OPEN_turn.MinKey(), the same way
+        inad = turn_queue[turn]
+        min_turn = np.inf
+        while sizes[inad] > 0:
+            s = heaps[inad, 0, 1] & CELL_MASK
+            if not (closed_inad[s] or closed_anchor[s]):
+                key = g[s] + w1 * hs[s, inad - 1]
+                if order_key(key) == heaps[inad, 0, 0]:
+                    min_turn = key
+                    break
+            sizes[inad] = pop(heaps, inad, sizes[inad])
+        queue = inad if min_turn <= w2 * min_anchor else 0
+        turn = turn + 1 if turn < n_turns else 1
         s = heaps[queue, 0, 1] & CELL_MASK
         sizes[queue] = pop(heaps, queue, sizes[queue])
         if queue == 0:

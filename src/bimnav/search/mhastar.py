@@ -25,11 +25,12 @@ from ._common import (
 )
 from ._grid8 import NEED_ROOM, OK, STATUS_NAMES, heuristic, walk_back
 from ._heap import grown, new_heaps, push_value
-from ._mha_kernel import imhastar_run, smhastar_run
+from ._mha_kernel import fill_guide, imhastar_run, smhastar_run
 from .astar import initial_capacity
 from .result import SearchResult, path_length
 
 VARIANTS = ("shared", "independent")
+_FAST_DTYPES = (np.dtype(np.float32), np.dtype(np.float64))
 
 
 def mhastar(
@@ -130,9 +131,7 @@ def mhastar(
     free = padded_flat(mask)
     width = mask.shape[1] + 2
     start_i, goal_i = flat_index(start_rc, width), flat_index(goal_rc, width)
-    hs = np.empty((free.size, len(heuristics)), dtype=np.float64)  # one cache line per cell for all guides
-    for i, h in enumerate(heuristics):
-        hs[:, i] = np.pad(per_cell_array(h, mask, f"heuristics[{i}]"), 1).ravel()
+    hs = _padded_guides(heuristics, mask)
     h_start = _anchor_value(start_rc, goal_rc, kind, diag)
     run = _shared if variant == "shared" else _independent
     status, expansions, _, parent = run(free, width, start_i, goal_i, diag, kind, hs, w1f, w2f,
@@ -165,6 +164,24 @@ def _weight(value: float, name: str) -> float:
     return w
 
 
+def _padded_guides(heuristics: Sequence[Any], mask: np.ndarray) -> np.ndarray:
+    """The checked guides as one ``(padded cells, len(heuristics))`` float64 array.
+
+    All guides of a cell share one cache line. A float32/float64 array of the grid's
+    shape is checked and copied in one compiled pass (:func:`fill_guide`); anything
+    else, or a guide that fails the check, goes through :func:`per_cell_array`,
+    which converts it or raises the precise error. The plain numpy route (convert,
+    mask, check, pad, interleave) took ~50 ms on a 2000 x 2000 floor.
+    """
+    rows, cols = mask.shape
+    hs = np.empty((rows + 2, cols + 2, len(heuristics)), dtype=np.float64)
+    for i, h in enumerate(heuristics):
+        arr = h if isinstance(h, np.ndarray) and h.dtype in _FAST_DTYPES and h.shape == mask.shape else None
+        if arr is None or not fill_guide(hs, i, arr, mask):
+            fill_guide(hs, i, per_cell_array(h, mask, f"heuristics[{i}]"), mask)
+    return hs.reshape(-1, len(heuristics))
+
+
 def _anchor_value(start: tuple[int, int], goal: tuple[int, int], kind: int, diagonal_cost: float) -> float:
     return float(heuristic(kind, start[0], start[1], goal[0], goal[1], diagonal_cost))
 
@@ -177,6 +194,7 @@ def _shared(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, 
     in_anchor = np.zeros(n, dtype=bool)
     closed_anchor = np.zeros(n, dtype=bool)
     closed_inad = np.zeros(n, dtype=bool)
+    hs, turn_queue = _distinct_guides(hs)
     queues = hs.shape[1] + 1
     state = {"heaps": new_heaps(queues, initial_capacity(n)), "sizes": np.zeros(queues, np.int64), "turn": 1, "expansions": 0}
     g[start] = 0.0
@@ -188,7 +206,7 @@ def _shared(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, 
     def step(stop_at: int) -> tuple[int, int]:
         while True:
             code, state["turn"], state["expansions"] = smhastar_run(
-                free, width, goal, diag, kind, hs, w1, w2, cutting, g, parent, in_anchor, closed_anchor,
+                free, width, goal, diag, kind, hs, turn_queue, w1, w2, cutting, g, parent, in_anchor, closed_anchor,
                 closed_inad, state["heaps"], state["sizes"], state["turn"], state["expansions"], stop_at,
             )  # fmt: skip
             if code != NEED_ROOM:
@@ -197,6 +215,25 @@ def _shared(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, 
 
     status, expansions = run_in_chunks(step, cap, budget)
     return status, expansions, g[goal], parent
+
+
+def _distinct_guides(hs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct columns of ``hs`` and, per guide ``i`` (1-based; 0 is the anchor), its SMHA* queue.
+
+    Bit-identical guides share one queue (see :func:`smhastar_run`): the search
+    expands the same states in the same order with half the heap traffic.
+    """
+    columns: list[int] = []
+    turn_queue = np.zeros(hs.shape[1] + 1, dtype=np.int64)
+    for i in range(hs.shape[1]):
+        same = next((q for q, c in enumerate(columns) if np.array_equal(hs[:, c], hs[:, i])), None)
+        if same is None:
+            columns.append(i)
+            same = len(columns) - 1
+        turn_queue[i + 1] = same + 1
+    if len(columns) == hs.shape[1]:
+        return hs, turn_queue
+    return np.ascontiguousarray(hs[:, columns]), turn_queue
 
 
 def _independent(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, cap, budget):
