@@ -16,13 +16,15 @@ current key in that queue (the key is recomputed bit-for-bit from g) and the sta
 may still be in that queue. Like the A* kernel these return ``NEED_ROOM`` /
 ``PAUSED`` to their Python driver instead of growing arrays or reading clocks.
 
-Performance note: the loops that drop dead entries from a queue top run a few
-times per expansion, so they are written out in the kernels instead of living in
-``inline="always"`` helpers. Numba inlines such helpers at the IR level and then
+Performance note: in SMHA* the loops that drop dead entries from a queue top
+run a few times per expansion, so they are written out in the kernel (and the
+liveness test in the compaction loop) instead of living in ``inline="always"``
+helpers that take the arrays. Numba inlines such helpers at the IR level and then
 cannot prune the reference-count updates of their array arguments across the
 helper's loop: every turn of the loop did about a dozen atomic NRT_incref /
-NRT_decref calls, half of SMHA*'s run time on the benchmark floors. Loop-free
-helpers (the liveness tests, ``push``/``pop``) inline without that cost.
+NRT_decref calls, half of SMHA*'s run time on the benchmark floors. (An
+``inline="always"`` helper with branches, called inside a loop, had the same
+cost; ``push``/``pop`` and helpers taking one array inline cleanly.)
 """
 
 from __future__ import annotations
@@ -72,22 +74,6 @@ def _smha_anchor_key(s, g, w1, width, anchor_kind, goal_row, goal_col, diagonal_
     return g[s] + w1 * _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost)
 
 
-@njit(cache=True, inline="always")
-def _smha_live_key(heaps, q, i, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
-                   anchor_kind, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
-    """The key of entry ``i`` of SMHA* queue ``q`` if it is live, else NaN (one exit: see the module note)."""
-    s = heaps[q, i, 1] & CELL_MASK
-    key = np.nan
-    if q == 0:
-        if in_anchor[s]:
-            key = _smha_anchor_key(s, g, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost)
-    elif not (closed_inad[s] or closed_anchor[s]):
-        key = g[s] + w1 * hs[s, q - 1]
-    if order_key(key) != heaps[q, i, 0]:
-        key = np.nan
-    return key
-
-
 @njit(cache=True)
 def _smha_compact(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
                   anchor_kind, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
@@ -98,10 +84,15 @@ def _smha_compact(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_i
     2000x2000 floor) and every push and pop would touch a huge array.
     """
     kept = 0
-    for i in range(sizes[q]):
-        key = _smha_live_key(heaps, q, i, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
-                             anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
-        if not np.isnan(key):
+    for i in range(sizes[q]):  # the liveness test of the kernel's top-dropping loops, written out likewise
+        s = heaps[q, i, 1] & CELL_MASK
+        if q == 0:
+            live = in_anchor[s]
+            key = _smha_anchor_key(s, g, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost)
+        else:
+            live = not (closed_inad[s] or closed_anchor[s])
+            key = g[s] + w1 * hs[s, q - 1]
+        if live and order_key(key) == heaps[q, i, 0]:
             heaps[q, kept, 0] = heaps[q, i, 0]
             heaps[q, kept, 1] = heaps[q, i, 1]
             kept += 1
@@ -152,8 +143,8 @@ def smhastar_run(
 
     ``hs`` holds one column per *distinct* guide and queue ``q >= 1`` is keyed by
     column ``q - 1``; the round-robin runs over the caller's guides, turn ``i``
-    (1..n) using queue ``turn_queue[i]``. Two bit-identical guides would keep two
-    queues with the same live entries in the same order, so sharing one queue
+    (1..n) using queue ``turn_queue[i]``. Two equal guides would keep two queues
+    with the same live entries in the same order, so sharing one queue
     expands exactly the same states and halves the heap work (the pipeline's two
     default guides coincide).
 

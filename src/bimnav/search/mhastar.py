@@ -220,8 +220,9 @@ def _shared(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, 
 def _distinct_guides(hs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The distinct columns of ``hs`` and, per guide ``i`` (1-based; 0 is the anchor), its SMHA* queue.
 
-    Bit-identical guides share one queue (see :func:`smhastar_run`): the search
-    expands the same states in the same order with half the heap traffic.
+    Guides equal on every cell share one queue (see :func:`smhastar_run`): the
+    search expands the same states in the same order with half the heap traffic.
+    (``np.array_equal`` treats -0.0 and 0.0 as equal; both give the same keys.)
     """
     columns: list[int] = []
     turn_queue = np.zeros(hs.shape[1] + 1, dtype=np.int64)
