@@ -45,7 +45,7 @@ class SearchParams(BaseModel):
     w1: float = Field(1.5, ge=1.0, le=100.0, description="MHA* inflation of each heuristic")
     w2: float = Field(1.5, ge=1.0, le=100.0, description="MHA* factor of inadmissible over anchor keys")
     variant: Literal["shared", "independent"] = "shared"
-    apf_weight: float = Field(2.0, ge=0.0, le=1e4, description="weight of U_rep in the Euclidean+potential MHA* heuristic")
+    apf_weight: float = Field(6.0, ge=0.0, le=1e4, description="weight of U_rep in the Euclidean+potential MHA* heuristic (the APF guide itself weighs it 2/k_att)")
     alpha: float = Field(1.0, ge=0.0, le=1e4, description="cost-aware A*: edge cost = length * (1 + alpha * U_rep)")
     heuristic: Literal["euclidean", "octile"] = "euclidean"
     allow_corner_cutting: bool = False
@@ -171,8 +171,11 @@ def mha_heuristics(fields: PotentialFields, goal: tuple[int, int], resolution: f
     """The two inadmissible MHA* heuristics, in cells.
 
     1. the APF itself rescaled so its attractive part equals the distance to the goal
-       (``U_total / (0.5 k_att)``; with ``k_att = 0`` the potential alone);
-    2. Euclidean distance + ``apf_weight`` x the (smoothed) repulsive potential.
+       (``U_total / (0.5 k_att)`` = ``D_goal + U_rep / (0.5 k_att)``; with ``k_att = 0`` the
+       potential alone);
+    2. Euclidean distance + ``apf_weight`` x the (smoothed) repulsive potential: with the
+       default weight 6 a more cautious guide than the APF's 2 (at ``k_att = 1``). With equal
+       weights the two guides would be one (the search then shares their queue).
     """
     p = fields.params
     dist = goal_distance(fields.total.shape, goal, resolution)
