@@ -22,11 +22,36 @@ DANGER_CMAP = plt.get_cmap("YlOrRd")
 CLASS_COLOURS = tuple(plt.get_cmap("tab20")(k) for k in range(20) if k not in (4, 5))
 
 
+#: larger grids are drawn block-reduced to at most this many cells a side (memory, speed)
+MAX_DRAWN_CELLS = 1200
+
+
+def _coarse(a: np.ndarray, reduce: str = "max") -> np.ndarray:
+    """``a`` as float32, block-reduced (NaN-aware max or min) when it is larger than the figure needs.
+
+    Max keeps thin obstacles and peaks visible; min keeps walls visible in a floor mask.
+    """
+    a = np.asarray(a, dtype=np.float32)
+    step = int(np.ceil(max(a.shape) / MAX_DRAWN_CELLS))
+    if step <= 1:
+        return a
+    rows, cols = (-(-n // step) * step for n in a.shape)
+    padded = np.full((rows, cols), np.nan, dtype=np.float32)
+    padded[: a.shape[0], : a.shape[1]] = a
+    blocks = padded.reshape(rows // step, step, cols // step, step)
+    ufunc = np.fmax if reduce == "max" else np.fmin
+    return ufunc.reduce(ufunc.reduce(blocks, axis=3), axis=1)
+
+
+def _show(ax, grid: Grid, a: np.ndarray, reduce: str = "max", **kwargs):
+    """``imshow`` of a per-cell array (NaN = transparent) over the grid's extent in metres."""
+    return ax.imshow(_coarse(a, reduce), extent=grid.extent, interpolation="nearest", **kwargs)
+
+
 def _base(ax, grid: Grid) -> None:
     """Floor (white), outside/unknown (dark grey)."""
-    img = np.where(grid.walkable | (grid.labels >= 0), 1.0, 0.0)
-    ax.imshow(img, cmap=ListedColormap(["#3a3a3a", "#ffffff"]), extent=grid.extent, interpolation="nearest",
-              vmin=0, vmax=1)
+    _show(ax, grid, grid.walkable | (grid.labels >= 0), reduce="min", cmap=ListedColormap(["#3a3a3a", "#ffffff"]),
+          vmin=0, vmax=1)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal")
@@ -41,8 +66,7 @@ def draw_objects_by_danger(ax, grid: Grid, coefficients: Mapping[int, float]) ->
             lut[obj_id] = c
     occupied = (grid.labels >= 0) & ~grid.walkable
     values = np.where(occupied, lut[np.clip(grid.labels, 0, len(grid.objects))], np.nan)
-    ax.imshow(np.ma.masked_invalid(values), cmap=DANGER_CMAP, vmin=0, vmax=1, extent=grid.extent,
-              interpolation="nearest")
+    _show(ax, grid, values, cmap=DANGER_CMAP, vmin=0, vmax=1)
 
 
 def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int = 10):
@@ -73,22 +97,20 @@ def draw_objects_by_class(ax, grid: Grid) -> None:
     door = np.zeros(grid.shape, bool)
     for i in grid.metadata.get("open_door_ids", []):
         door |= grid.labels == i
-    ax.imshow(np.ma.masked_invalid(np.where(door, np.nan, values)), cmap=ListedColormap(
+    _show(ax, grid, np.where(door, np.nan, values), cmap=ListedColormap(
         [CLASS_COLOURS[k % len(CLASS_COLOURS)] for k in range(max(1, len(classes)))]), vmin=-0.5,
-        vmax=max(1, len(classes)) - 0.5, extent=grid.extent, interpolation="nearest")
+        vmax=max(1, len(classes)) - 0.5)
     handles = [Patch(color=CLASS_COLOURS[index[c] % len(CLASS_COLOURS)], label=c) for c in classes]
     if door.any():
-        ax.imshow(np.ma.masked_where(~door, door.astype(float)), cmap=ListedColormap(["#7fd37f"]),
-                  extent=grid.extent, interpolation="nearest", alpha=0.8)
+        _show(ax, grid, np.where(door, 1.0, np.nan), cmap=ListedColormap(["#7fd37f"]), alpha=0.8)
         handles.append(Patch(color="#7fd37f", label="open door (passable)"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
 
 
 def draw_field(ax, grid: Grid, field: np.ndarray, title: str | None = None, vmax: float | None = None):
     """A potential field over the floor (turbo colour map, blue low .. red high)."""
-    shown = np.ma.masked_where(~(grid.walkable | (grid.labels >= 0)), field)
-    im = ax.imshow(shown, cmap="turbo", extent=grid.extent, interpolation="nearest", vmin=0,
-                   vmax=vmax if vmax is not None else float(np.nanmax(field)) or 1.0)
+    shown = np.where(grid.walkable | (grid.labels >= 0), field, np.nan)
+    im = _show(ax, grid, shown, cmap="turbo", vmin=0, vmax=vmax if vmax is not None else float(np.nanmax(field)) or 1.0)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -147,8 +169,7 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
 def draw_obstacles(ax, grid: Grid) -> None:
     """Occupied cells in translucent black, over a field."""
     occupied = (grid.labels >= 0) & ~grid.walkable
-    ax.imshow(np.ma.masked_where(~occupied, occupied.astype(float)), cmap=ListedColormap(["#000000"]),
-              extent=grid.extent, interpolation="nearest", alpha=0.55)
+    _show(ax, grid, np.where(occupied, 1.0, np.nan), cmap=ListedColormap(["#000000"]), alpha=0.55)
 
 
 def field_figure(grid: Grid, field: np.ndarray, title: str, vmax: float | None = None) -> plt.Figure:
