@@ -63,9 +63,8 @@ def _before(key_a, item_a, key_b, item_b):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def push(heaps, q, size, key, item):  # pragma: no cover - compiled
-    """Insert ``(key, item)`` into heap ``q`` holding ``size`` entries; return the new size."""
-    i = size
+def _sift_up(heaps, q, i, key, item):  # pragma: no cover - compiled
+    """Place ``(key, item)`` at hole ``i`` of heap ``q`` or above it, moving larger parents down."""
     while i > 0:
         parent = (i - 1) >> 1
         if not _before(key, item, heaps[q, parent, 0], heaps[q, parent, 1]):
@@ -75,6 +74,12 @@ def push(heaps, q, size, key, item):  # pragma: no cover - compiled
         i = parent
     heaps[q, i, 0] = key
     heaps[q, i, 1] = item
+
+
+@njit(cache=True, inline="always")
+def push(heaps, q, size, key, item):  # pragma: no cover - compiled
+    """Insert ``(key, item)`` into heap ``q`` holding ``size`` entries; return the new size."""
+    _sift_up(heaps, q, size, key, item)
     return size + 1
 
 
@@ -101,15 +106,7 @@ def pop(heaps, q, size):  # pragma: no cover - compiled
         heaps[q, i, 0] = heaps[q, child, 0]
         heaps[q, i, 1] = heaps[q, child, 1]
         i = child
-    while i > 0:
-        parent = (i - 1) >> 1
-        if not _before(key, item, heaps[q, parent, 0], heaps[q, parent, 1]):
-            break
-        heaps[q, i, 0] = heaps[q, parent, 0]
-        heaps[q, i, 1] = heaps[q, parent, 1]
-        i = parent
-    heaps[q, i, 0] = key
-    heaps[q, i, 1] = item
+    _sift_up(heaps, q, i, key, item)
     return size
 
 
