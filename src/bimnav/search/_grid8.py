@@ -4,6 +4,10 @@ The kernels work on the walkable mask padded with one ring of blocked cells and
 flattened (C order), so a neighbour is ``index + offset`` with no bounds checks.
 Neighbours 0-3 are the orthogonal ones, 4-7 the diagonal ones; a diagonal step
 ``(dr, dc)`` cuts a corner unless both ``(dr, 0)`` and ``(0, dc)`` are walkable.
+
+Each kernel writes that step rule out in its own neighbour loop on purpose: moving it into a
+shared inlined function that takes the arrays makes numba add reference counting on every step
+(measured: A* on the 1000x1000 office floor went from 110 ms to 300 ms).
 """
 
 from __future__ import annotations
