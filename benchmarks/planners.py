@@ -4,8 +4,8 @@ Every entry is a function ``prepare(case, inputs) -> run`` returning a zero-argu
 callable that plans once and returns ``(found, length, expansions)``. Preparation
 (weights for pyastar2d, heuristic arrays, the scipy graph) is not timed.
 
-Other modules can add cases with :func:`register` (e.g. field building, once
-``bimnav.fields`` has a benchmark of its own).
+Other modules can add entries with :func:`register`; field steps that are not planners are
+timed in :mod:`benchmarks.fields`.
 """
 
 from __future__ import annotations
@@ -33,6 +33,8 @@ class Inputs:
     potential: np.ndarray
     w1: float = 1.5
     w2: float = 1.5
+    anchor: str = "geodesic"  # the pipeline's MHA* anchor
+    paper_heuristics: list[np.ndarray] = field(default_factory=list)  # the same guides with straight-line D_goal
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -59,34 +61,48 @@ def register(name: str, model: str = "sqrt2", note: str = "") -> Callable:
 
 def inputs_for(case: Case) -> Inputs:
     _, potential = apf_heuristics(case.walkable, case.goal)
-    heuristics, w1, w2 = pipeline_mha_inputs(case)
-    return Inputs(heuristics, potential, w1, w2)
+    heuristics, w1, w2, anchor = pipeline_mha_inputs(case)
+    paper, *_ = pipeline_mha_inputs(case, attraction="euclidean")
+    return Inputs(heuristics, potential, w1, w2, anchor, paper)
 
 
-def pipeline_mha_inputs(case: Case) -> tuple[list[np.ndarray], float, float]:
-    """The MHA* guides and weights ``bimnav.plan(planner="mha")`` would use on this floor.
+def pipeline_mha_inputs(case: Case, attraction: str | None = None) -> tuple[list[np.ndarray], float, float, str]:
+    """The MHA* guides, weights and anchor ``bimnav.plan(planner="mha")`` would use on this floor.
 
     Timing MHA* with hand-made guides measures a search the product never runs, so
-    the guides come from the pipeline's own code and defaults: every 4-connected
-    blob of blocked cells is one object of the default danger (the uniform case,
-    ``dangers=None``), its repulsive potential ``k_rep * c * exp(-D / 0.3 m)`` is
-    smoothed with sigma 0.5 m (:func:`bimnav.fields.build_fields`), and
+    the guides come from the pipeline's own code and defaults: on an office floor every
+    4-connected blob of blocked cells is one object of the default danger (the uniform case,
+    ``dangers=None``; the random grid's obstacles are one object, as a ROS map's are), its
+    repulsive potential ``k_rep * c * exp(-D / 0.3 m)`` is smoothed with sigma 0.5 m and the
+    attraction measures the danger-weighted walking
+    distance (:func:`bimnav.fields.build_fields`), and
     :func:`bimnav.pipeline.mha_heuristics` turns the fields into the APF guide and
-    the Euclidean + ``apf_weight`` x repulsion guide, in cells. ``w1`` and ``w2``
-    are :class:`bimnav.pipeline.SearchParams`' defaults.
+    the D_goal + ``apf_weight`` x repulsion guide, in cells. ``w1``, ``w2`` and the anchor
+    are :class:`bimnav.pipeline.SearchParams`' defaults. ``attraction="euclidean"`` gives
+    the paper's straight-line guides instead.
     """
+    from bimnav.pipeline import SearchParams, mha_heuristics
+
+    fields = _pipeline_fields(case, attraction)
+    search_params = SearchParams()
+    heuristics = mha_heuristics(fields, case.start, RESOLUTION_M, search_params.apf_weight)
+    return heuristics, search_params.w1, search_params.w2, search_params.anchor
+
+
+def _pipeline_fields(case: Case, attraction: str | None = None):
+    """``bimnav.fields.build_fields`` on the case, with the object labelling described above."""
     from scipy import ndimage
 
     from bimnav.fields import FieldParams, build_fields
-    from bimnav.pipeline import SearchParams, mha_heuristics
 
-    objects, count = ndimage.label(~case.walkable)
-    labels = objects.astype(np.int64) - 1  # -1: free floor, 0..count-1: objects
-    field_params, search_params = FieldParams(), SearchParams()
+    if case.name.startswith("random"):  # a map-like grid is one obstacle object, as bimnav.io.rosmap reads a map
+        labels, count = np.where(case.walkable, -1, 0).astype(np.int64), 1
+    else:
+        objects, count = ndimage.label(~case.walkable)
+        labels = objects.astype(np.int64) - 1  # -1: free floor, 0..count-1: objects
+    field_params = FieldParams() if attraction is None else FieldParams(attraction=attraction)
     coefficients = {i: field_params.default_danger for i in range(count)}
-    fields = build_fields(labels, case.goal, coefficients, RESOLUTION_M, field_params)
-    heuristics = mha_heuristics(fields, case.goal, RESOLUTION_M, search_params.apf_weight)
-    return heuristics, search_params.w1, search_params.w2
+    return build_fields(labels, case.goal, coefficients, RESOLUTION_M, field_params, walkable=case.walkable)
 
 
 def _result(r) -> tuple[bool, float, int]:
@@ -135,20 +151,50 @@ def _pyastar2d(case: Case, inputs: Inputs) -> Run | None:
     return run
 
 
-@register("mhastar-shared", note="SMHA*, the pipeline's guides and weights (w1 = w2 = 1.5)")
+@register("mhastar-shared", note="SMHA*, the pipeline's guides, weights (w1 = w2 = 1.5) and walking-distance anchor")
 def _mhastar_shared(case: Case, inputs: Inputs) -> Run:
     from bimnav.search import mhastar
 
-    return lambda: _result(mhastar(case.walkable, case.start, case.goal, inputs.heuristics, inputs.w1, inputs.w2))
+    return lambda: _result(mhastar(case.walkable, case.start, case.goal, inputs.heuristics, inputs.w1, inputs.w2,
+                                   anchor_heuristic=inputs.anchor))  # fmt: skip
 
 
-@register("mhastar-independent", note="IMHA*, same guides and weights")
+@register("mhastar-independent", note="IMHA*, same guides, weights and anchor")
 def _mhastar_independent(case: Case, inputs: Inputs) -> Run:
     from bimnav.search import mhastar
 
-    return lambda: _result(
-        mhastar(case.walkable, case.start, case.goal, inputs.heuristics, inputs.w1, inputs.w2, variant="independent")
-    )
+    return lambda: _result(mhastar(case.walkable, case.start, case.goal, inputs.heuristics, inputs.w1, inputs.w2,
+                                   variant="independent", anchor_heuristic=inputs.anchor))  # fmt: skip
+
+
+@register("mhastar-paper", note="SMHA* with the paper's straight lines: Euclidean anchor and attraction")
+def _mhastar_paper(case: Case, inputs: Inputs) -> Run:
+    from bimnav.search import mhastar
+
+    return lambda: _result(mhastar(case.walkable, case.start, case.goal, inputs.paper_heuristics, inputs.w1,
+                                   inputs.w2, anchor_heuristic="euclidean"))  # fmt: skip
+
+
+@register("mission-mha", note="what plan(planner='mha') searches with: fields + guides + SMHA*, all timed")
+def _mission_mha(case: Case, inputs: Inputs) -> Run:
+    from bimnav.search import mhastar
+
+    def run():
+        heuristics, w1, w2, anchor = pipeline_mha_inputs(case)
+        return _result(mhastar(case.walkable, case.start, case.goal, heuristics, w1, w2, anchor_heuristic=anchor))
+
+    return run
+
+
+@register("walking-distance", note="bimnav.search.geodesic.geodesic_distance from the goal alone (the anchor's table)")
+def _walking_distance(case: Case, inputs: Inputs) -> Run:
+    from bimnav.search.geodesic import geodesic_distance
+
+    def run():
+        d = geodesic_distance(case.walkable, case.goal)
+        return bool(np.isfinite(d[case.start])), float(d[case.start]), -1
+
+    return run
 
 
 @register("cost_astar", note="step * (1 + 1.0 * potential), potential = exp(-clearance / 4)")
@@ -205,17 +251,3 @@ def grid_graph(walkable: np.ndarray, diagonal_cost: float, cutting: bool):
         weight.append(np.full(len(r), diagonal_cost if dr and dc else 1.0))
     n = rows * cols
     return coo_matrix((np.concatenate(weight), (np.concatenate(src), np.concatenate(dst))), shape=(n, n)).tocsr()
-
-
-def bench_fields(case: Case) -> list[dict]:
-    """Hook for field-build timing; a note and no numbers until it is wired up."""
-    try:
-        import bimnav.fields  # noqa: F401
-    except ImportError:
-        print("note: bimnav.fields is not importable yet - field-build timing skipped")
-        return []
-    print(
-        "note: field-build timing is not wired in yet - register a step with "
-        "benchmarks.planners.register (see benchmarks/README.md)"
-    )
-    return []

@@ -75,6 +75,7 @@ def _first_call() -> dict:
 
     t0 = time.perf_counter()
     from bimnav.search import astar, cost_astar, mhastar
+    from bimnav.search.geodesic import geodesic_distance
 
     out: dict = {"import_s": time.perf_counter() - t0}
     free = np.ones((32, 32), bool)
@@ -82,8 +83,10 @@ def _first_call() -> dict:
     calls = {
         "astar": lambda: astar(free, (0, 0), (31, 31)),
         "cost_astar": lambda: cost_astar(free, (0, 0), (31, 31), np.zeros(free.shape)),
-        "mhastar-shared": lambda: mhastar(free, (0, 0), (31, 31), guide),
-        "mhastar-independent": lambda: mhastar(free, (0, 0), (31, 31), guide, variant="independent"),
+        "mhastar-shared": lambda: mhastar(free, (0, 0), (31, 31), guide, anchor_heuristic="geodesic"),
+        "mhastar-independent": lambda: mhastar(free, (0, 0), (31, 31), guide, variant="independent",
+                                               anchor_heuristic="geodesic"),
+        "walking-distance": lambda: geodesic_distance(free, (31, 31), cost=np.ones(free.shape)),
     }
     for name, call in calls.items():
         t = time.perf_counter()

@@ -26,6 +26,8 @@ RATIOS = [
     ("astar", "pyastar2d", "A* (sqrt2, no cutting) / pyastar2d", 1.5),
     ("mhastar-shared", "astar", "SMHA* (2 guides) / A*", 2.0),
     ("mhastar-independent", "astar", "IMHA* (2 guides) / A*", None),
+    ("mhastar-paper", "astar", "SMHA*, paper's straight lines / A*", None),
+    ("mission-mha", "astar", "fields + guides + SMHA* / A*", None),
     ("cost_astar", "astar", "cost-aware A* / A*", None),
     ("astar", "scipy-dijkstra", "A* / scipy Dijkstra", None),
 ]
@@ -153,7 +155,8 @@ def main(argv: list[str] | None = None) -> int:
         rows.extend(bench_case(case, args.repeat, args.dijkstra_max, emit))
     memory_size = max(sizes) if args.memory_size is None else args.memory_size
     if memory_size:
-        for planner in ["astar", "astar-unit", "pyastar2d", "mhastar-shared", "mhastar-independent", "cost_astar"]:
+        for planner in ["astar", "astar-unit", "pyastar2d", "mhastar-shared", "mhastar-independent", "cost_astar",
+                        "mission-mha"]:
             row = {"kind": "memory", **peak_memory(f"office-{memory_size}", planner)}
             rows.append(row)
             emit(row)

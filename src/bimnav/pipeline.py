@@ -5,10 +5,12 @@ Planners (``planner=``):
 ``astar``
     Naive A*, Euclidean heuristic, geometric cost: the paper's baseline.
 ``mha``
-    Shared Multi-Heuristic A*: the admissible Euclidean anchor plus two inadmissible
-    heuristics built from the potential field (the APF ``U_att + sum U_rep`` rescaled to
-    distance units, and Euclidean + ``apf_weight`` x ``U_rep``). Path cost stays geometric
-    length, so the result is within ``w1 * w2`` of the shortest path.
+    Shared Multi-Heuristic A*: an admissible anchor plus two inadmissible heuristics built
+    from the potential field (the APF ``U_att + sum U_rep`` rescaled to distance units, and
+    D_goal + ``apf_weight`` x ``U_rep``). By default the anchor is the walking distance to the
+    goal and D_goal the danger-weighted walking distance; ``SearchParams.anchor`` and
+    ``FieldParams.attraction`` set to ``"euclidean"`` give the paper's straight lines. Path
+    cost stays geometric length, so the result is within ``w1 * w2`` of the shortest path.
 ``cost``
     Cost-aware A*: the repulsive potential enters the edge cost,
     ``length x (1 + alpha x U_rep)``, as Nav2's Smac 2D planner does; optimal for that cost.
@@ -27,7 +29,6 @@ from scipy import ndimage
 
 from .errors import InputError, MissionError, NoPathError
 from .fields import FieldParams, PotentialFields, build_fields
-from .fields.attractive import goal_distance
 from .floorplan.inflate import clearance_map
 from .grid import Grid
 from .report.metrics import closest_approaches, path_metrics
@@ -45,7 +46,8 @@ class SearchParams(BaseModel):
     w1: float = Field(1.5, ge=1.0, le=100.0, description="MHA* inflation of each heuristic")
     w2: float = Field(1.5, ge=1.0, le=100.0, description="MHA* factor of inadmissible over anchor keys")
     variant: Literal["shared", "independent"] = "shared"
-    apf_weight: float = Field(6.0, ge=0.0, le=1e4, description="weight of U_rep in the Euclidean+potential MHA* heuristic (the APF guide itself weighs it 2/k_att)")
+    anchor: Literal["euclidean", "geodesic"] = Field("geodesic", description="MHA* anchor heuristic: the paper's straight line or the walking distance (same bound, far fewer expansions on floors of rooms)")
+    apf_weight: float = Field(6.0, ge=0.0, le=1e4, description="weight of U_rep in the D_goal+potential MHA* heuristic (the APF guide itself weighs it 2/k_att)")
     alpha: float = Field(1.0, ge=0.0, le=1e4, description="cost-aware A*: edge cost = length * (1 + alpha * U_rep)")
     heuristic: Literal["euclidean", "octile"] = "euclidean"
     allow_corner_cutting: bool = False
@@ -166,22 +168,32 @@ def mission_cells(grid: Grid, traversable: np.ndarray, start_xy: tuple[float, fl
     return cells[0], cells[1]
 
 
-def mha_heuristics(fields: PotentialFields, goal: tuple[int, int], resolution: float,
+def mha_heuristics(fields: PotentialFields, start: tuple[int, int], resolution: float,
                    apf_weight: float) -> list[np.ndarray]:
-    """The two inadmissible MHA* heuristics, in cells.
+    """The two inadmissible MHA* heuristics of a mission from ``start``, in cells.
 
-    1. the APF itself rescaled so its attractive part equals the distance to the goal
+    1. the APF itself rescaled so its attractive part is a distance to the goal
        (``U_total / (0.5 k_att)`` = ``D_goal + U_rep / (0.5 k_att)``; with ``k_att = 0`` the
        potential alone);
-    2. Euclidean distance + ``apf_weight`` x the (smoothed) repulsive potential: with the
+    2. the distance to the goal + ``apf_weight`` x the (smoothed) repulsive potential: with the
        default weight 6 a more cautious guide than the APF's 2 (at ``k_att = 1``). With equal
        weights the two guides would be one (the search then shares their queue).
+
+    Both measure the distance to the goal as the fields do (``FieldParams.attraction``). A
+    danger-weighted walking distance counts cost, not metres, and MHA* lets a guide expand
+    only while its keys stay within ``w2`` of the anchor's, so a guide worth more than the
+    walk would be shut out exactly on the dangerous floors it should lead round. It is
+    therefore scaled so that at the start it equals the length of the walk it prefers
+    (``walk_length / goal_distance`` at the start); the order it ranks cells in is unchanged.
     """
     p = fields.params
-    dist = goal_distance(fields.total.shape, goal, resolution)
+    d_start = float(fields.goal_distance[start])
+    ratio = np.float32(fields.walk_length[start] / d_start if d_start > 0 else 1.0)
+    attractive = ratio * fields.attractive
+    total = attractive + fields.repulsive_smoothed if p.sign == "standard" else fields.repulsive_smoothed - attractive
     scale = 0.5 * p.k_att if p.k_att > 0 else 1.0
-    apf = fields.total / np.float32(scale * resolution)
-    mix = (dist + np.float32(apf_weight) * fields.repulsive_smoothed) / np.float32(resolution)
+    apf = total / np.float32(scale * resolution)
+    mix = (ratio * fields.goal_distance + np.float32(apf_weight) * fields.repulsive_smoothed) / np.float32(resolution)
     return [apf.astype(np.float32), mix.astype(np.float32)]
 
 
@@ -241,11 +253,13 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
     if planner == "astar":
         result = search.astar(traversable, start, goal, heuristic=search_params.heuristic, **common)
     else:
-        fields = build_fields(emitter_labels(grid), goal, coefficients, grid.resolution, field_params)
+        fields = build_fields(emitter_labels(grid), goal, coefficients, grid.resolution, field_params,
+                              walkable=traversable, allow_corner_cutting=search_params.allow_corner_cutting)
         if planner == "mha":
             result = search.mhastar(traversable, start, goal,
-                                    heuristics=mha_heuristics(fields, goal, grid.resolution, search_params.apf_weight),
-                                    w1=search_params.w1, w2=search_params.w2, variant=search_params.variant, **common)
+                                    heuristics=mha_heuristics(fields, start, grid.resolution, search_params.apf_weight),
+                                    w1=search_params.w1, w2=search_params.w2, variant=search_params.variant,
+                                    anchor_heuristic=search_params.anchor, **common)
         else:
             result = search.cost_astar(traversable, start, goal, fields.repulsive_smoothed, alpha=search_params.alpha,
                                        heuristic=search_params.heuristic, **common)

@@ -281,6 +281,8 @@ CASES: list[Case] = [
          {"field": {"default_danger": 2.0}}, lib_exc=pydantic.ValidationError),
     Case("field-k-rep-negative", GOOD_SCENE, InputError, "k_rep", {"field": {"k_rep": -1.0}},
          lib_exc=pydantic.ValidationError),
+    Case("field-detour-weight-negative", GOOD_SCENE, InputError, "detour_weight", {"field": {"detour_weight": -0.5}},
+         lib_exc=pydantic.ValidationError),
     # danger overrides (manual file)
     Case("manual-danger-too-high", GOOD_SCENE, InputError, "outside [0, 1]", {"manual": manual("Grinder: 1.5\n")}),
     Case("manual-danger-negative", GOOD_SCENE, InputError, "outside [0, 1]", {"manual": manual("Grinder: -0.1\n")}),
@@ -371,7 +373,8 @@ def cli_argv(case: Case, tmp: Path) -> list[str]:
     argv += [x for k, flag in flags.items() if k in o for x in (flag, str(o[k]))]
     for name, state in o.get("door", {}).items():
         argv += ["--door", f"{name}={state}"]
-    field_flags = {"decay_m": "--decay", "default_danger": "--default-danger", "k_rep": "--k-rep"}
+    field_flags = {"decay_m": "--decay", "default_danger": "--default-danger", "k_rep": "--k-rep",
+                   "detour_weight": "--detour-weight"}
     for k, v in o.get("field", {}).items():
         argv += [field_flags[k], str(v)]
     if "manual" in o:

@@ -70,6 +70,9 @@ def test_compare_json_has_ratios(capsys):
     (["plan", CORRIDOR, "--start", "0.8,1.25", "--goal", "8.75,8.3", "--resolution", "0"], "resolution"),
     (["compare", CORRIDOR, "--start", "0.8,1.25", "--goal", "8.75,8.3", "--planners", "dijkstra"], "unknown planner"),
     (["plan", CORRIDOR, "--start", "0.8,1.25", "--goal", "8.75,8.3", "--robot-radius", "3"], "robot radius"),
+    (["plan", CORRIDOR, "--start", "0.8,1.25", "--goal", "8.75,8.3", "--detour-weight", "-1"], "detour_weight"),
+    (["plan", CORRIDOR, "--start", "0.8,1.25", "--goal", "8.75,8.3", "--anchor", "manhattan"], "--anchor"),
+    (["plan", CORRIDOR, "--start", "0.8,1.25", "--goal", "8.75,8.3", "--attraction", "magnetic"], "--attraction"),
 ])
 def test_user_mistakes_are_one_line_and_exit_2(tmp_path, capsys, argv, fragment):
     assert main([*argv, "--quiet", *(["--out", str(tmp_path / "o")] if argv[0] == "plan" else [])]) == 2

@@ -5,6 +5,7 @@ import pytest
 from scipy import ndimage
 
 from bimnav.fields import FieldParams, attractive_field, build_fields, repulsive_field, repulsive_reach, smooth
+from bimnav.search import geodesic_distance
 
 
 def test_repulsive_values_follow_the_formula_at_known_distances():
@@ -66,3 +67,67 @@ def test_total_uses_the_standard_sign_by_default_and_the_papers_as_option():
     paper = build_fields(labels, (19, 19), {0: 0.5}, 0.1, FieldParams(sign="paper"))
     assert paper.total[19, 19] > paper.total[10, 10], "the paper's literal F_total rises toward the goal"
     np.testing.assert_allclose(paper.total, paper.repulsive_smoothed - paper.attractive, atol=1e-6)
+
+
+def rooms_labels() -> np.ndarray:
+    """Two rooms split by a wall (object 0) with a door gap at the bottom, a pillar (object 1) in the right one."""
+    labels = np.full((40, 60), -1)
+    labels[:32, 29:31] = 0
+    labels[10:14, 44:48] = 1
+    return labels
+
+
+def test_geodesic_attraction_has_no_minimum_but_the_goal():
+    """The classic potential-field failure: a straight-line pull has a minimum behind a wall."""
+    labels = rooms_labels()
+    free = labels < 0
+    goal = (5, 50)
+    for params, expect_minima in ((FieldParams(), False), (FieldParams(attraction="euclidean"), True)):
+        f = build_fields(labels, goal, {0: 0.5, 1: 0.9}, 0.1, params, walkable=free)
+        total = np.where(free, f.total, np.inf)
+        padded = np.pad(total, 1, constant_values=np.inf)
+        neighbours = np.stack([padded[1 + dr : 41 + dr, 1 + dc : 61 + dc]
+                               for dr in (-1, 0, 1) for dc in (-1, 0, 1) if dr or dc])  # fmt: skip
+        minima = free & (total <= neighbours.min(axis=0))
+        minima[goal] = False
+        assert bool(minima.any()) == expect_minima
+
+
+def test_geodesic_attraction_is_half_k_att_times_the_walk():
+    labels = rooms_labels()
+    free = labels < 0
+    f = build_fields(labels, (5, 50), {0: 0.5}, 0.1, FieldParams(detour_weight=0.0, k_att=3.0), walkable=free)
+    walk = geodesic_distance(free, (5, 50)) * 0.1
+    np.testing.assert_allclose(f.goal_distance[free], walk[free], rtol=1e-5)
+    np.testing.assert_allclose(f.attractive, 1.5 * f.goal_distance, rtol=1e-6)
+    assert f.goal_distance[5, 10] > 1.5 * 4.0  # round the wall, through the gap: far more than 4 m straight
+    assert f.reached[free].all() and not f.reached[~free].any()
+    assert (f.walk_length == f.goal_distance).all()
+
+
+def test_detour_weight_prices_danger_along_the_walk():
+    labels = rooms_labels()
+    free = labels < 0
+    plain = build_fields(labels, (5, 50), {0: 0.5, 1: 0.9}, 0.1, FieldParams(detour_weight=0.0), walkable=free)
+    weighted = build_fields(labels, (5, 50), {0: 0.5, 1: 0.9}, 0.1, FieldParams(detour_weight=2.0), walkable=free)
+    assert (weighted.goal_distance[free] >= plain.goal_distance[free] - 1e-5).all()
+    assert (weighted.walk_length[free] >= plain.walk_length[free] - 1e-5).all()
+    assert (weighted.goal_distance[free] >= weighted.walk_length[free] - 1e-5).all()
+    assert weighted.goal_distance[35, 5] > plain.goal_distance[35, 5] * 1.05
+
+
+def test_cells_the_walk_cannot_reach_stay_finite_and_far():
+    labels = rooms_labels()
+    labels[32:, 29:31] = 0  # close the door: the left room is cut off
+    free = labels < 0
+    f = build_fields(labels, (5, 50), {0: 0.5}, 0.1, FieldParams(), walkable=free)
+    assert np.isfinite(f.total).all()
+    left = f.goal_distance[:, :29]
+    assert (left > f.goal_distance[f.reached].max()).all() and not f.reached[:, :29].any()
+
+
+def test_euclidean_attraction_is_the_papers_straight_line():
+    labels = rooms_labels()
+    f = build_fields(labels, (5, 50), {0: 0.5}, 0.1, FieldParams(attraction="euclidean"))
+    np.testing.assert_allclose(f.attractive, attractive_field(labels.shape, (5, 50), 0.1), atol=1e-6)
+    assert f.reached is None

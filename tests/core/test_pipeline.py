@@ -95,3 +95,36 @@ def test_uniform_variants_ignore_dangers_and_weighted_use_them(corridor):
     grinder = next(o.id for o in grid.objects if o.family == "Grinder")
     assert uniform[grinder] == 0.5 and weighted[grinder] == 0.9
     assert set(np.unique(list(uniform.values()))) == {0.5}
+
+
+def test_mha_guides_start_at_the_length_of_the_walk_they_prefer(corridor):
+    """A danger-weighted D_goal is rescaled so MHA*'s w2 test does not shut the guide out."""
+    from bimnav.pipeline import mha_heuristics
+
+    _, grid, m = corridor
+    p = bimnav.plan(grid, m["start"], m["goal"], planner="mha", dangers=DANGERS,
+                    field_params=FieldParams(detour_weight=2.0))
+    f, start = p.fields, tuple(p.path[0])
+    assert f.goal_distance[start] > f.walk_length[start] * 1.01  # the cost of the walk exceeds its length
+    apf, mix = mha_heuristics(f, start, grid.resolution, 6.0)
+    res = grid.resolution
+    assert mix[start] == pytest.approx((f.walk_length[start] + 6.0 * f.repulsive_smoothed[start]) / res, rel=1e-4)
+    assert apf[start] == pytest.approx((f.walk_length[start] + 2.0 * f.repulsive_smoothed[start]) / res, rel=1e-4)
+    # the order the guide ranks cells in is the danger-weighted walk's
+    ratio = f.walk_length[start] / f.goal_distance[start]
+    np.testing.assert_allclose(mix, (ratio * f.goal_distance + 6.0 * f.repulsive_smoothed) / res, rtol=1e-4, atol=1e-3)
+
+
+def test_the_papers_straight_line_heuristics_stay_available(corridor):
+    from bimnav.pipeline import SearchParams
+
+    _, grid, m = corridor
+    ours = bimnav.plan(grid, m["start"], m["goal"], planner="mha", dangers=DANGERS)
+    paper = bimnav.plan(grid, m["start"], m["goal"], planner="mha", dangers=DANGERS,
+                        field_params=FieldParams(attraction="euclidean"), search_params=SearchParams(anchor="euclidean"))
+    assert paper.params["fields"]["attraction"] == "euclidean" and paper.params["search"]["anchor"] == "euclidean"
+    assert ours.params["fields"]["attraction"] == "geodesic" and ours.params["search"]["anchor"] == "geodesic"
+    for p in (ours, paper):
+        assert p.metrics["bound"] == pytest.approx(2.25)
+    # the walking distance knows the corridor's corner: far fewer expansions for the same bound
+    assert ours.metrics["expansions"] * 3 < paper.metrics["expansions"]

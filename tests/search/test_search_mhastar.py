@@ -42,11 +42,11 @@ def mha_missions(draw):
     return free, start, goal, heuristics, w1, w2
 
 
-@settings(max_examples=200, deadline=None)
-@given(mha_missions(), st.sampled_from(VARIANTS))
-def test_length_within_bound_of_optimal(mission, variant):
+@settings(max_examples=300, deadline=None)
+@given(mha_missions(), st.sampled_from(VARIANTS), st.sampled_from(["euclidean", "geodesic"]))
+def test_length_within_bound_of_optimal(mission, variant, anchor):
     free, start, goal, heuristics, w1, w2 = mission
-    r = mhastar(free, start, goal, heuristics, w1, w2, variant=variant)
+    r = mhastar(free, start, goal, heuristics, w1, w2, variant=variant, anchor_heuristic=anchor)
     optimal = reference_cost(free, start, goal)
     assert r.found == math.isfinite(optimal)
     assert r.bound == pytest.approx(w1 * w2)
@@ -80,11 +80,42 @@ def test_apf_guide_keeps_away_from_walls(variant):
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
-def test_no_path(variant):
+@pytest.mark.parametrize("anchor", ["euclidean", "geodesic"])
+def test_no_path(variant, anchor):
     free = np.ones((6, 6), bool)
     free[2, :] = False
-    r = mhastar(free, (0, 0), (5, 5), [np.zeros((6, 6))], variant=variant)
+    r = mhastar(free, (0, 0), (5, 5), [np.zeros((6, 6))], variant=variant, anchor_heuristic=anchor)
     assert not r.found and r.status == "no_path" and math.isinf(r.length)
+
+
+def rooms_floor(size: int = 120) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
+    """A row of rooms whose doors alternate top and bottom: the walk is far longer than the line."""
+    free = np.ones((size, size), bool)
+    for i, col in enumerate(range(15, size - 10, 15)):
+        free[:, col : col + 2] = False
+        door = slice(2, 10) if i % 2 else slice(size - 10, size - 2)
+        free[door, col : col + 2] = True
+    return free, (size // 2, 2), (size // 2, size - 3)
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_geodesic_anchor_keeps_the_bound_with_far_fewer_expansions(variant):
+    free, start, goal = rooms_floor()
+    optimal = reference_cost(free, start, goal)
+    guide = [np.full(free.shape, 1e6)]  # never within w2 of the anchor: the anchor does all the work
+    straight = mhastar(free, start, goal, guide, 1.5, 1.5, variant=variant)
+    walking = mhastar(free, start, goal, guide, 1.5, 1.5, variant=variant, anchor_heuristic="geodesic")
+    for r in (straight, walking):
+        assert r.found and optimal - 1e-9 <= r.length <= 2.25 * optimal + 1e-9
+    assert walking.expansions * 5 < straight.expansions
+
+
+def test_geodesic_anchor_with_unit_diagonals_stays_within_the_bound():
+    free, start, goal = rooms_floor(60)
+    optimal = reference_cost(free, start, goal, diagonal_cost=1.0, allow_corner_cutting=True)
+    r = mhastar(free, start, goal, [np.zeros(free.shape)], 1.0, 1.0, anchor_heuristic="geodesic",
+                diagonal_cost=1.0, allow_corner_cutting=True)
+    assert r.found and r.length == pytest.approx(optimal)
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
@@ -135,6 +166,8 @@ def test_bad_heuristics_and_variant_raise_input_error():
         mhastar(free, (0, 0), (2, 2), [])
     with pytest.raises(InputError, match="variant"):
         mhastar(free, (0, 0), (2, 2), [np.zeros((3, 3))], variant="focal")
+    with pytest.raises(InputError, match="geodesic"):  # the hint lists the choices
+        mhastar(free, (0, 0), (2, 2), [np.zeros((3, 3))], anchor_heuristic="manhattan")
 
 
 def test_start_in_obstacle_raises_mission_error():

@@ -72,10 +72,17 @@ def add_planner_options(p: argparse.ArgumentParser) -> None:
                    help=f"coefficient of objects without an assessed danger (default {f.default_danger})")
     g.add_argument("--field-sign", choices=["standard", "paper"], default="standard",
                    help="standard: U_att + sum U_rep; paper: the paper's literal sum U_rep - U_att")
+    g.add_argument("--attraction", choices=["geodesic", "euclidean"], default=f.attraction,
+                   help="D_goal of the attraction: walking distance round walls (default) or the paper's straight line")
+    g.add_argument("--detour-weight", type=float, default=f.detour_weight,
+                   help=f"walking distance: a metre counts 1 + this x U_rep, so the pull leads round danger "
+                        f"(default {f.detour_weight}; 0 = plain walking distance)")
     g = p.add_argument_group("search")
     g.add_argument("--w1", type=float, default=s.w1, help=f"MHA* heuristic inflation (default {s.w1})")
     g.add_argument("--w2", type=float, default=s.w2, help=f"MHA* inadmissible/anchor factor (default {s.w2})")
     g.add_argument("--variant", choices=["shared", "independent"], default=s.variant, help="MHA* variant")
+    g.add_argument("--anchor", choices=["euclidean", "geodesic"], default=s.anchor,
+                   help=f"MHA* anchor heuristic: straight line or walking distance (default {s.anchor})")
     g.add_argument("--apf-weight", type=float, default=s.apf_weight, help="weight of U_rep in the MHA* mix heuristic")
     g.add_argument("--alpha", type=float, default=s.alpha, help="cost-aware A*: length x (1 + alpha x U_rep)")
     g.add_argument("--corner-cutting", action="store_true", help="allow diagonal steps past obstacle corners")
@@ -96,11 +103,12 @@ def _valid(model, values: dict[str, Any], what: str):
 def field_params(args: argparse.Namespace) -> FieldParams:
     return _valid(FieldParams, dict(k_rep=args.k_rep, decay_m=args.decay, k_att=args.k_att,
                                     smoothing_sigma_m=args.smoothing, default_danger=args.default_danger,
-                                    sign=args.field_sign), "field")
+                                    sign=args.field_sign, attraction=args.attraction,
+                                    detour_weight=args.detour_weight), "field")
 
 
 def search_params(args: argparse.Namespace) -> SearchParams:
-    return _valid(SearchParams, dict(w1=args.w1, w2=args.w2, variant=args.variant, apf_weight=args.apf_weight,
+    return _valid(SearchParams, dict(w1=args.w1, w2=args.w2, variant=args.variant, anchor=args.anchor, apf_weight=args.apf_weight,
                                      alpha=args.alpha, allow_corner_cutting=args.corner_cutting,
                                      max_expansions=args.max_expansions, time_budget_s=args.time_budget), "search")
 

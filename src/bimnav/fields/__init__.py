@@ -1,9 +1,9 @@
 """Artificial potential fields over a grid: repulsive per object, attractive to the goal, smoothing."""
 
-from .attractive import attractive_field
+from .attractive import attractive_field, goal_distance, walking_distance
 from .potential import FieldParams, PotentialFields, build_fields
 from .repulsive import repulsive_field, repulsive_reach
 from .smoothing import smooth
 
-__all__ = ["attractive_field", "FieldParams", "PotentialFields", "build_fields", "repulsive_field",
-           "repulsive_reach", "smooth"]
+__all__ = ["attractive_field", "FieldParams", "PotentialFields", "build_fields", "goal_distance", "repulsive_field",
+           "repulsive_reach", "smooth", "walking_distance"]

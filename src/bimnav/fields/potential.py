@@ -9,7 +9,8 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from .attractive import attractive_field
+from ..search.geodesic import MAX_DENSITY
+from .attractive import Attraction, attractive_field, goal_distance, walking_distance
 from .repulsive import repulsive_field
 from .smoothing import smooth
 
@@ -21,6 +22,15 @@ class FieldParams(BaseModel):
     objects, so following it downhill leads to the goal. The paper writes
     ``F_total = sum k_i F_r,i - F_a``, which *rewards* distance from the goal when used as a
     heuristic; ``sign="paper"`` reproduces it literally for comparison.
+
+    ``attraction="geodesic"`` measures D_goal as the walking distance over the free floor
+    instead of the paper's straight line: a straight-line pull points into any room that lies
+    towards the goal, so on a floor of rooms the field has a local minimum behind every wall
+    (the classic failure of potential fields) and a search guided by it floods dead ends.
+    Each metre of that walk counts ``1 + detour_weight * U_rep`` (the smoothed repulsive
+    potential, capped at 1000), so the pull also leads round a cluster of dangerous objects
+    when a detour is cheap, as a cost-aware planner would. ``attraction="euclidean"`` is the
+    paper's field.
     """
 
     model_config = ConfigDict(extra="forbid")
@@ -33,6 +43,8 @@ class FieldParams(BaseModel):
     default_danger: float = Field(0.5, ge=0, le=1, description="danger coefficient of objects with none assessed (the paper's 0.5)")
     boundary_danger: float = Field(0.2, ge=0, le=1, description="danger of the floor's edge when danger-weighted (static structure)")
     sign: Literal["standard", "paper"] = "standard"
+    attraction: Attraction = Field("geodesic", description="D_goal: walking distance round walls ('geodesic', no dead-end minima) or the paper's straight line ('euclidean')")
+    detour_weight: float = Field(0.5, ge=0, le=100, description="geodesic D_goal: a metre walked counts 1 + detour_weight * U_rep, so the pull leads round dangerous objects too (0: plain walking distance)")
 
 
 @dataclass
@@ -42,12 +54,16 @@ class PotentialFields:
     repulsive: np.ndarray  # sum of per-object terms, before smoothing
     repulsive_smoothed: np.ndarray  # after Gaussian smoothing (== repulsive when sigma is 0)
     attractive: np.ndarray
+    goal_distance: np.ndarray  # D_goal in metres, as the attraction measures it
+    walk_length: np.ndarray  # metres of the walk D_goal measures (== goal_distance unless danger-weighted)
+    reached: np.ndarray | None  # where the walk reaches (None: straight-line attraction, everywhere)
     total: np.ndarray  # attractive + repulsive_smoothed (or the paper's sign)
     params: FieldParams
 
 
 def build_fields(labels: np.ndarray, goal: tuple[int, int], coefficients: Mapping[int, float],
-                 resolution: float, params: FieldParams = FieldParams()) -> PotentialFields:
+                 resolution: float, params: FieldParams = FieldParams(), *,
+                 walkable: np.ndarray | None = None, allow_corner_cutting: bool = False) -> PotentialFields:
     """Repulsive, smoothed and attractive fields for a goal cell.
 
     Parameters
@@ -60,11 +76,27 @@ def build_fields(labels: np.ndarray, goal: tuple[int, int], coefficients: Mappin
         Danger coefficient per object id that emits a repulsive potential.
     resolution
         Metres per cell.
+    walkable
+        Where the robot may be (the configuration space), for the walking distance of
+        ``attraction="geodesic"``; default: the unlabelled cells (``labels < 0``).
+    allow_corner_cutting
+        Whether that walk may cut corners, as the search does.
     """
     rep = repulsive_field(labels, coefficients, resolution, k_rep=params.k_rep, decay=params.decay_m,
                           epsilon=params.epsilon)
     rep_s = smooth(rep, params.smoothing_sigma_m, resolution) if params.smoothing_sigma_m > 0 else rep
-    att = attractive_field(labels.shape, goal, resolution, params.k_att)
+    if params.attraction == "geodesic":
+        free = labels < 0 if walkable is None else walkable
+        cost = None
+        if params.detour_weight > 0:
+            cost = np.minimum(1.0 + params.detour_weight * rep_s.astype(np.float64), MAX_DENSITY)
+        dist, walk, reached = walking_distance(free, goal, resolution, cost=cost,
+                                               allow_corner_cutting=allow_corner_cutting)
+    else:
+        dist = walk = goal_distance(labels.shape, goal, resolution)
+        reached = None
+    att = attractive_field(labels.shape, goal, resolution, params.k_att, distance=dist)
     total = att + rep_s if params.sign == "standard" else rep_s - att
-    return PotentialFields(repulsive=rep, repulsive_smoothed=rep_s, attractive=att,
-                           total=total.astype(np.float32, copy=False), params=params)
+    return PotentialFields(repulsive=rep, repulsive_smoothed=rep_s, attractive=att, goal_distance=dist,
+                           walk_length=walk, reached=reached, total=total.astype(np.float32, copy=False),
+                           params=params)

@@ -137,9 +137,37 @@ def save(fig, path: str | Path) -> Path:
     return Path(path)
 
 
+def draw_goal_distance(ax, grid: Grid, distance: np.ndarray, reached: np.ndarray | None = None,
+                       levels: int = 12) -> None:
+    """Contour lines of the attraction's distance to the goal (metres) where the robot can walk."""
+    shown = _coarse(np.where(grid.walkable if reached is None else reached, distance, np.nan), reduce="min")
+    top = float(np.nanmax(shown)) if np.isfinite(shown).any() else 0.0
+    if top <= 0:
+        return
+    x0, x1, y0, y1 = grid.extent
+    ny, nx = shown.shape
+    xs = np.linspace(x0, x1, nx, endpoint=False) + (x1 - x0) / (2 * nx)
+    ys = np.linspace(y1, y0, ny, endpoint=False) - (y1 - y0) / (2 * ny)
+    step = _nice_step(top / levels)
+    lines = ax.contour(xs, ys, shown, levels=np.arange(step, top, step), colors="white", linewidths=0.6, alpha=0.8)
+    ax.clabel(lines, fontsize=6, fmt="%g")
+
+
+def _nice_step(raw: float) -> float:
+    """1, 2 or 5 times a power of ten, at least ``raw``."""
+    power = 10 ** np.floor(np.log10(raw))
+    return float(next(m * power for m in (1, 2, 5, 10) if m * power >= raw))
+
+
 def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficients: Mapping[int, float],
-                field: np.ndarray | None = None, title: str = "") -> plt.Figure:
-    """The floor plan with objects coloured by danger, the potential field (if given) and paths."""
+                field: np.ndarray | None = None, title: str = "",
+                goal_distance: np.ndarray | None = None, reached: np.ndarray | None = None) -> plt.Figure:
+    """The floor plan with objects coloured by danger, the potential field (if given) and paths.
+
+    ``goal_distance`` (metres, e.g. :attr:`bimnav.fields.PotentialFields.goal_distance`) is drawn
+    as contour lines over the field, where ``reached`` (default: the walkable floor): what the
+    attraction measures.
+    """
     ncols = 2 if field is not None else 1
     rows, cols = grid.shape
     width = min(18.0, 5.5 * ncols * max(1.0, cols / max(rows, 1)) + 3.0)
@@ -152,8 +180,11 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
     ax.set_title("objects coloured by danger", fontsize=9)
     if field is not None:
         fax = axes[0][1]
-        im = draw_field(fax, grid, field, "repulsive potential")
+        im = draw_field(fax, grid, field, "repulsive potential" if goal_distance is None
+                        else "repulsive potential; lines: attraction's distance to goal (m)")
         draw_obstacles(fax, grid)
+        if goal_distance is not None:
+            draw_goal_distance(fax, grid, goal_distance, reached)
         fig.colorbar(im, ax=fax, shrink=0.8)
         for k, (_, wp) in enumerate(paths):
             fax.plot(wp[:, 0], wp[:, 1], "-", color=PATH_COLOURS[k % len(PATH_COLOURS)], lw=1.4)

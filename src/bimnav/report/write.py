@@ -75,7 +75,8 @@ def write_outputs(out_dir: str | Path, grid: Grid, plans: Sequence[Any], chosen:
     field = fields.repulsive_smoothed if fields is not None else None
     title = f"{mission.get('model', '')} {('— ' + grid.storey) if grid.storey else ''}".strip()
     fig = plan_figure(grid, [(p.params.get("label", p.planner), p.waypoints) for p in plans], coefficients,
-                      field=field, title=title)
+                      field=field, title=title, goal_distance=fields.goal_distance if fields is not None else None,
+                      reached=fields.reached if fields is not None else None)
     files["plan"] = save(fig, out / "plan.png")
     files["explanation"] = write_text(out / "explanation.md",
                                       explain(next(r for r in report["results"] if r["planner"] == chosen.planner),

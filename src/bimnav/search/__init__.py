@@ -1,4 +1,4 @@
-"""Grid search: A*, Multi-Heuristic A* and cost-aware A* on 8-connected walkable masks.
+"""Grid search: A*, Multi-Heuristic A*, cost-aware A* and walking distances on 8-connected walkable masks.
 
 All planners take a 2-D bool ``walkable`` array and ``(row, col)`` start/goal cells
 and return a :class:`SearchResult`; an unreachable goal is a result with
@@ -11,7 +11,8 @@ from __future__ import annotations
 from .. import _jit  # noqa: F401  (numba cache directory, before numba is imported)
 from .astar import astar
 from .costaware import cost_astar
+from .geodesic import geodesic_distance
 from .mhastar import mhastar
 from .result import SearchResult, path_length
 
-__all__ = ["SearchResult", "astar", "cost_astar", "mhastar", "path_length"]
+__all__ = ["SearchResult", "astar", "cost_astar", "geodesic_distance", "mhastar", "path_length"]

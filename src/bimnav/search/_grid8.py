@@ -22,6 +22,8 @@ from .. import _jit  # noqa: F401  (numba cache directory, before any @njit)
 # heuristic kinds, as the kernels see them
 EUCLIDEAN, OCTILE, CHEBYSHEV, ZERO = 0, 1, 2, 3
 HEURISTICS = {"euclidean": EUCLIDEAN, "octile": OCTILE, "chebyshev": CHEBYSHEV, "zero": ZERO}
+# a heuristic read from a per-cell table instead of a formula (MHA*'s geodesic anchor)
+TABLE = 4
 
 # outcomes, as SearchResult.status names them (index = code)
 OK, NO_PATH, MAX_EXPANSIONS, TIME_BUDGET = 0, 1, 2, 3

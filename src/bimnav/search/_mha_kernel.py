@@ -1,6 +1,7 @@
 """The compiled Multi-Heuristic A* loops (shared and independent), after Aine et al. 2016.
 
-Queue 0 is the anchor, keyed ``g + w1 * h0`` with the consistent geometric h0;
+Queue 0 is the anchor, keyed ``g + w1 * h0`` with a consistent h0: a geometric
+distance (``anchor_kind``) or a per-cell table (``TABLE``, e.g. the walking distance);
 queue i >= 1 is keyed ``g + w1 * hs[:, i - 1]`` with an inadmissible per-cell
 heuristic. Each turn of the round-robin over i = 1..n:
 
@@ -32,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ._grid8 import NEED_ROOM, NO_PATH, OK, PAUSED, ROOM, heuristic, neighbour_offsets
+from ._grid8 import NEED_ROOM, NO_PATH, OK, PAUSED, ROOM, TABLE, heuristic, neighbour_offsets
 from ._heap import CELL_MASK, heapify, order_key, pop, push, tie_item
 
 # compact a queue once it holds this many times more entries than there are open states
@@ -63,19 +64,22 @@ def fill_guide(hs, i, values, walkable):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost):  # pragma: no cover - compiled
+def _anchor_h(s, h0, width, anchor_kind, goal_row, goal_col, diagonal_cost):  # pragma: no cover - compiled
+    """h0 of state ``s``: from the table ``h0`` (``anchor_kind == TABLE``) or the geometric formula."""
+    if anchor_kind == TABLE:
+        return h0[s]
     row = s // width
     return heuristic(anchor_kind, row, s - row * width, goal_row, goal_col, diagonal_cost)
 
 
 @njit(cache=True, inline="always")
-def _smha_anchor_key(s, g, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost):  # pragma: no cover - compiled
+def _smha_anchor_key(s, g, h0, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost):  # pragma: no cover - compiled
     """The anchor key ``g + w1 * h0`` of state ``s``."""
-    return g[s] + w1 * _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost)
+    return g[s] + w1 * _anchor_h(s, h0, width, anchor_kind, goal_row, goal_col, diagonal_cost)
 
 
 @njit(cache=True)
-def _smha_compact(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+def _smha_compact(heaps, sizes, q, g, h0, hs, w1, in_anchor, closed_anchor, closed_inad, width,
                   anchor_kind, goal_row, goal_col, diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
     """Drop every dead entry of SMHA* queue ``q`` and re-heapify.
 
@@ -88,7 +92,7 @@ def _smha_compact(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_i
         s = heaps[q, i, 1] & CELL_MASK
         if q == 0:
             live = in_anchor[s]
-            key = _smha_anchor_key(s, g, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost)
+            key = _smha_anchor_key(s, g, h0, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost)
         else:
             live = not (closed_inad[s] or closed_anchor[s])
             key = g[s] + w1 * hs[s, q - 1]
@@ -116,6 +120,7 @@ def smhastar_run(
     goal,
     diagonal_cost,
     anchor_kind,
+    h0,
     hs,
     turn_queue,
     w1,
@@ -164,14 +169,14 @@ def smhastar_run(
         limit = _DEAD_RATIO * n_open + _COMPACT_MIN
         for q in range(n_inad + 1):
             if sizes[q] > limit:
-                _smha_compact(heaps, sizes, q, g, hs, w1, in_anchor, closed_anchor, closed_inad, width,
+                _smha_compact(heaps, sizes, q, g, h0, hs, w1, in_anchor, closed_anchor, closed_inad, width,
                               anchor_kind, goal_row, goal_col, diagonal_cost)  # fmt: skip
         # OPEN_0.MinKey(): drop dead anchor tops (written out here: see the module note)
         min_anchor = np.inf
         while sizes[0] > 0:
             s = heaps[0, 0, 1] & CELL_MASK
             if in_anchor[s]:
-                key = _smha_anchor_key(s, g, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost)
+                key = _smha_anchor_key(s, g, h0, w1, width, anchor_kind, goal_row, goal_col, diagonal_cost)
                 if order_key(key) == heaps[0, 0, 0]:
                     min_anchor = key
                     break
@@ -222,9 +227,12 @@ def smhastar_run(
             if candidate < g[t] and not closed_anchor[t]:
                 g[t] = candidate
                 parent[t] = s
-                key0 = candidate + w1 * heuristic(
-                    anchor_kind, row + drow[k], col + dcol[k], goal_row, goal_col, diagonal_cost
-                )
+                if anchor_kind == TABLE:
+                    key0 = candidate + w1 * h0[t]
+                else:
+                    key0 = candidate + w1 * heuristic(
+                        anchor_kind, row + drow[k], col + dcol[k], goal_row, goal_col, diagonal_cost
+                    )
                 item = tie_item(candidate, t)
                 sizes[0] = push(heaps, 0, sizes[0], order_key(key0), item)
                 if not in_anchor[t]:
@@ -241,14 +249,14 @@ def smhastar_run(
 
 
 @njit(cache=True, inline="always")
-def _imha_min_key(heaps, sizes, q, g, hs, w1, closed, width, anchor_kind, goal_row, goal_col,
+def _imha_min_key(heaps, sizes, q, g, h0, hs, w1, closed, width, anchor_kind, goal_row, goal_col,
                   diagonal_cost):  # fmt: skip  # pragma: no cover - compiled
     """Drop dead entries from the top of IMHA* queue ``q``; return its minimum key (inf if empty)."""
     while sizes[q] > 0:
         s = heaps[q, 0, 1] & CELL_MASK
         if not closed[q, s]:
             if q == 0:
-                key = g[0, s] + w1 * _anchor_h(s, width, anchor_kind, goal_row, goal_col, diagonal_cost)
+                key = g[0, s] + w1 * _anchor_h(s, h0, width, anchor_kind, goal_row, goal_col, diagonal_cost)
             else:
                 key = g[q, s] + w1 * hs[s, q - 1]
             if order_key(key) == heaps[q, 0, 0]:
@@ -264,6 +272,7 @@ def imhastar_run(
     goal,
     diagonal_cost,
     anchor_kind,
+    h0,
     hs,
     w1,
     w2,
@@ -292,11 +301,11 @@ def imhastar_run(
     goal_col = goal - goal_row * width
     capacity = heaps.shape[1]
     while True:
-        min_anchor = _imha_min_key(heaps, sizes, 0, g, hs, w1, closed, width, anchor_kind, goal_row, goal_col,
+        min_anchor = _imha_min_key(heaps, sizes, 0, g, h0, hs, w1, closed, width, anchor_kind, goal_row, goal_col,
                                    diagonal_cost)  # fmt: skip
         if min_anchor == np.inf:
             return NO_PATH, turn, expansions, 0  # the anchor alone is a complete search
-        min_turn = _imha_min_key(heaps, sizes, turn, g, hs, w1, closed, width, anchor_kind, goal_row, goal_col,
+        min_turn = _imha_min_key(heaps, sizes, turn, g, h0, hs, w1, closed, width, anchor_kind, goal_row, goal_col,
                                  diagonal_cost)  # fmt: skip
         queue = turn if min_turn <= w2 * min_anchor else 0
         if g[queue, goal] <= w2 * min_anchor:
@@ -328,7 +337,9 @@ def imhastar_run(
                 g[queue, t] = candidate
                 parent[queue, t] = s
                 if not closed[queue, t]:
-                    if queue == 0:
+                    if queue == 0 and anchor_kind == TABLE:
+                        key = candidate + w1 * h0[t]
+                    elif queue == 0:
                         key = candidate + w1 * heuristic(
                             anchor_kind, row + drow[k], col + dcol[k], goal_row, goal_col, diagonal_cost
                         )

@@ -23,10 +23,11 @@ from ._common import (
     run_in_chunks,
     unflatten,
 )
-from ._grid8 import NEED_ROOM, OK, STATUS_NAMES, heuristic, walk_back
+from ._grid8 import HEURISTICS, NEED_ROOM, NO_PATH, OK, STATUS_NAMES, TABLE, heuristic, walk_back
 from ._heap import grown, new_heaps, push_value
 from ._mha_kernel import fill_guide, imhastar_run, smhastar_run
 from .astar import initial_capacity
+from .geodesic import geodesic_distance
 from .result import SearchResult, path_length
 
 VARIANTS = ("shared", "independent")
@@ -50,8 +51,9 @@ def mhastar(
 ) -> SearchResult:
     """Multi-Heuristic A*: an admissible anchor search plus inadmissible guides.
 
-    The anchor queue is keyed ``g + w1 * h0`` with the consistent Euclidean distance
-    h0 (cells); each array in ``heuristics`` drives one more queue keyed
+    The anchor queue is keyed ``g + w1 * h0`` with a consistent distance h0 (cells):
+    Euclidean by default, as in the paper, or the walking distance round walls
+    (``anchor_heuristic="geodesic"``); each array in ``heuristics`` drives one more queue keyed
     ``g + w1 * h_i``. The inadmissible queues take turns (round-robin); a queue may
     expand only while its minimum key is within ``w2`` times the anchor's, otherwise
     the anchor expands. The search stops once ``g(goal) <= w2 * OPEN_0.MinKey()``.
@@ -79,8 +81,13 @@ def mhastar(
     w2 : float
         How far the inadmissible queues may run ahead of the anchor, >= 1.
     variant : {"shared", "independent"}
-    anchor_heuristic : {"euclidean", "octile", "chebyshev", "zero"}
-        The consistent anchor heuristic; the paper uses Euclidean.
+    anchor_heuristic : {"euclidean", "octile", "chebyshev", "zero", "geodesic"}
+        The consistent anchor heuristic; the paper uses Euclidean. ``"geodesic"`` is
+        :func:`bimnav.search.geodesic.geodesic_distance` from the goal: still a lower bound,
+        but one that knows the walls. The bound ``w1 * w2`` needs the anchor to prove it, and
+        a straight-line anchor can only do so by exploring every room that points at the
+        goal; on floors of rooms the geodesic anchor does it with a small fraction of the
+        expansions (after a linear-time transform: about 0.15 s on a 2000 x 2000 floor).
     diagonal_cost, allow_corner_cutting, max_expansions, time_budget_s
         As for :func:`bimnav.search.astar`; expansions count over all queues.
 
@@ -114,8 +121,12 @@ def mhastar(
     w1f, w2f = _weight(w1, "w1"), _weight(w2, "w2")
     if variant not in VARIANTS:
         raise InputError(f"unknown MHA* variant {variant!r}", "choose 'shared' or 'independent'")
-    kind = heuristic_kind(anchor_heuristic)
-    diag = check_diagonal_cost(diagonal_cost, anchor_heuristic)
+    geodesic_anchor = anchor_heuristic == "geodesic"
+    if not geodesic_anchor and anchor_heuristic not in HEURISTICS:
+        raise InputError(f"unknown anchor heuristic {anchor_heuristic!r}",
+                         f"choose one of {', '.join(sorted([*HEURISTICS, 'geodesic']))}")
+    kind = TABLE if geodesic_anchor else heuristic_kind(anchor_heuristic)
+    diag = check_diagonal_cost(diagonal_cost, "octile" if geodesic_anchor else anchor_heuristic)
     cap, budget = limits(max_expansions, time_budget_s)
     if isinstance(heuristics, np.ndarray) and heuristics.ndim == 2:
         heuristics = [heuristics]
@@ -132,10 +143,19 @@ def mhastar(
     width = mask.shape[1] + 2
     start_i, goal_i = flat_index(start_rc, width), flat_index(goal_rc, width)
     hs = _padded_guides(heuristics, mask)
-    h_start = _anchor_value(start_rc, goal_rc, kind, diag)
+    if geodesic_anchor:
+        h0 = geodesic_distance(mask, goal_rc, diagonal_cost=diag, allow_corner_cutting=bool(allow_corner_cutting))
+        h_start = float(h0[start_rc])
+        h0 = np.pad(h0, 1, constant_values=np.inf).ravel()
+    else:
+        h0 = np.zeros(1)
+        h_start = _anchor_value(start_rc, goal_rc, kind, diag)
     run = _shared if variant == "shared" else _independent
-    status, expansions, _, parent = run(free, width, start_i, goal_i, diag, kind, hs, w1f, w2f,
-                                              bool(allow_corner_cutting), h_start, cap, budget)  # fmt: skip
+    if math.isinf(h_start):  # the walking distance already shows the goal out of reach
+        status, expansions, parent = NO_PATH, 0, None
+    else:
+        status, expansions, _, parent = run(free, width, start_i, goal_i, diag, kind, h0, hs, w1f, w2f,
+                                            bool(allow_corner_cutting), h_start, cap, budget)  # fmt: skip
     found = status == OK
     path = unflatten(walk_back(parent, start_i, goal_i), width) if found else np.zeros((0, 2), np.int64)
     # The back-pointer chain can be shorter than g(goal): ancestors may have improved
@@ -186,7 +206,7 @@ def _anchor_value(start: tuple[int, int], goal: tuple[int, int], kind: int, diag
     return float(heuristic(kind, start[0], start[1], goal[0], goal[1], diagonal_cost))
 
 
-def _shared(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, cap, budget):
+def _shared(free, width, start, goal, diag, kind, h0, hs, w1, w2, cutting, h_start, cap, budget):
     """Drive the SMHA* kernel; return (status, expansions, g(goal), parent)."""
     n = free.size
     g = np.full(n, np.inf)
@@ -206,7 +226,7 @@ def _shared(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, 
     def step(stop_at: int) -> tuple[int, int]:
         while True:
             code, state["turn"], state["expansions"] = smhastar_run(
-                free, width, goal, diag, kind, hs, turn_queue, w1, w2, cutting, g, parent, in_anchor, closed_anchor,
+                free, width, goal, diag, kind, h0, hs, turn_queue, w1, w2, cutting, g, parent, in_anchor, closed_anchor,
                 closed_inad, state["heaps"], state["sizes"], state["turn"], state["expansions"], stop_at,
             )  # fmt: skip
             if code != NEED_ROOM:
@@ -237,7 +257,7 @@ def _distinct_guides(hs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.ascontiguousarray(hs[:, columns]), turn_queue
 
 
-def _independent(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_start, cap, budget):
+def _independent(free, width, start, goal, diag, kind, h0, hs, w1, w2, cutting, h_start, cap, budget):
     """Drive the IMHA* kernel; return (status, expansions, g(goal), parent) of the winning search."""
     n = free.size
     queues = hs.shape[1] + 1
@@ -254,7 +274,7 @@ def _independent(free, width, start, goal, diag, kind, hs, w1, w2, cutting, h_st
     def step(stop_at: int) -> tuple[int, int]:
         while True:
             code, state["turn"], state["expansions"], state["winner"] = imhastar_run(
-                free, width, goal, diag, kind, hs, w1, w2, cutting, g, parent, closed,
+                free, width, goal, diag, kind, h0, hs, w1, w2, cutting, g, parent, closed,
                 state["heaps"], state["sizes"], state["turn"], state["expansions"], stop_at,
             )  # fmt: skip
             if code != NEED_ROOM:
