@@ -148,8 +148,13 @@ def configuration_space(grid: Grid, clearance: np.ndarray, robot_radius: float) 
 
 
 def mission_cells(grid: Grid, traversable: np.ndarray, start_xy: tuple[float, float],
-                  goal_xy: tuple[float, float]) -> tuple[tuple[int, int], tuple[int, int]]:
-    """Start and goal cells, checked: on the map, on free floor, reachable by the robot."""
+                  goal_xy: tuple[float, float], allow_corner_cutting: bool = False
+                  ) -> tuple[tuple[int, int], tuple[int, int]]:
+    """Start and goal cells, checked: on the map, on free floor, reachable by the robot.
+
+    Reachable as the planners move: without corner cutting a diagonal step needs both
+    orthogonal cells free, so the floor is 4-connected; with it, 8-connected.
+    """
     cells = []
     for what, xy in (("start", start_xy), ("goal", goal_xy)):
         rc = grid.cell_of(xy, what)
@@ -161,7 +166,8 @@ def mission_cells(grid: Grid, traversable: np.ndarray, start_xy: tuple[float, fl
             raise MissionError(f"{what} ({xy[0]:.2f}, {xy[1]:.2f}) is closer to an obstacle than the robot radius",
                                _nearest_free_hint(grid, traversable, rc))
         cells.append(rc)
-    components, _ = ndimage.label(traversable, structure=np.ones((3, 3), bool))
+    structure = np.ones((3, 3), bool) if allow_corner_cutting else None  # None: 4-connected
+    components, _ = ndimage.label(traversable, structure=structure)
     if components[cells[0]] != components[cells[1]]:
         raise NoPathError(f"the goal ({goal_xy[0]:.2f}, {goal_xy[1]:.2f}) cannot be reached from the start",
                           "they lie in separate areas: check closed doors, the storey and the robot radius")
@@ -244,7 +250,7 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
         clearance = clearance_map(grid.walkable, grid.resolution)
     if traversable is None:
         traversable = configuration_space(grid, clearance, robot_radius)
-    start, goal = mission_cells(grid, traversable, start_xy, goal_xy)
+    start, goal = mission_cells(grid, traversable, start_xy, goal_xy, search_params.allow_corner_cutting)
     coefficients = object_coefficients(grid, dangers, field_params.default_danger, field_params.boundary_danger)
     common = dict(allow_corner_cutting=search_params.allow_corner_cutting,
                   max_expansions=search_params.max_expansions, time_budget_s=search_params.time_budget_s)
@@ -253,7 +259,9 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
     if planner == "astar":
         result = search.astar(traversable, start, goal, heuristic=search_params.heuristic, **common)
     else:
-        fields = build_fields(emitter_labels(grid), goal, coefficients, grid.resolution, field_params,
+        # cost-aware A* reads only the repulsive potential: skip the walking-distance transform
+        build_params = field_params if planner == "mha" else field_params.model_copy(update={"attraction": "euclidean"})
+        fields = build_fields(emitter_labels(grid), goal, coefficients, grid.resolution, build_params,
                               walkable=traversable, allow_corner_cutting=search_params.allow_corner_cutting)
         if planner == "mha":
             result = search.mhastar(traversable, start, goal,

@@ -128,3 +128,20 @@ def test_the_papers_straight_line_heuristics_stay_available(corridor):
         assert p.metrics["bound"] == pytest.approx(2.25)
     # the walking distance knows the corridor's corner: far fewer expansions for the same bound
     assert ours.metrics["expansions"] * 3 < paper.metrics["expansions"]
+
+
+def test_cells_touching_only_at_a_corner_are_not_connected_without_corner_cutting():
+    from bimnav.grid import Grid
+    from bimnav.pipeline import SearchParams
+
+    free = np.zeros((10, 10), bool)
+    free[:5, :5] = True
+    free[5:, 5:] = True  # the two squares touch only at one corner
+    grid = Grid(0.1, (0.0, 0.0), free, np.full(free.shape, -1))
+    start, goal = (0.15, 0.85), (0.85, 0.15)  # top-left and bottom-right squares (row 0 is the top)
+    for planner in ("astar", "mha", "cost"):
+        with pytest.raises(NoPathError, match="separate areas"):
+            bimnav.plan(grid, start, goal, planner=planner, robot_radius=0.0)
+        p = bimnav.plan(grid, start, goal, planner=planner, robot_radius=0.0,
+                        search_params=SearchParams(allow_corner_cutting=True))
+        assert p.metrics["path_length_m"] > 0

@@ -143,3 +143,15 @@ def test_bad_source_and_diagonal_raise():
         geodesic_distance(free, (9, 0))
     with pytest.raises(InputError):
         geodesic_distance(free, (0, 0), diagonal_cost=3.0)
+
+
+def test_float32_output_matches_and_other_dtypes_are_refused():
+    rng = np.random.default_rng(5)
+    free = rng.random((40, 50)) > 0.3
+    free[0, 0] = True
+    d64 = geodesic_distance(free, (0, 0))
+    d32, l32 = geodesic_distance(free, (0, 0), cost=np.ones(free.shape), return_length=True, dtype=np.float32)
+    assert d32.dtype == l32.dtype == np.float32
+    np.testing.assert_allclose(d32, d64.astype(np.float32))
+    with pytest.raises(InputError, match="dtype"):
+        geodesic_distance(free, (0, 0), dtype=np.int32)

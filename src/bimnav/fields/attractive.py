@@ -46,12 +46,11 @@ def walking_distance(walkable: np.ndarray, goal: tuple[int, int], resolution: fl
     from ..search.geodesic import geodesic_distance
 
     cells, length = geodesic_distance(walkable, goal, cost=cost, allow_corner_cutting=allow_corner_cutting,
-                                      return_length=True)
+                                      return_length=True, dtype=np.float32)
     reached = np.isfinite(cells)
     unreached = np.nonzero(~reached)
 
-    def metres(values: np.ndarray) -> np.ndarray:
-        out = values.astype(np.float32)
+    def metres(out: np.ndarray) -> np.ndarray:  # in place
         if unreached[0].size:
             out[unreached] = 0.0
             far = float(out.max())

@@ -10,7 +10,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ..search.geodesic import MAX_DENSITY
-from .attractive import Attraction, attractive_field, goal_distance, walking_distance
+from .attractive import Attraction, goal_distance, walking_distance
 from .repulsive import repulsive_field
 from .smoothing import smooth
 
@@ -49,16 +49,29 @@ class FieldParams(BaseModel):
 
 @dataclass
 class PotentialFields:
-    """Field arrays (float32, same shape as the grid), ready to plot or export."""
+    """Field arrays (float32, same shape as the grid), ready to plot or export.
+
+    ``attractive`` and ``total`` are computed when read (a plan keeps its fields, and a
+    2000 x 2000 array is 16 MB).
+    """
 
     repulsive: np.ndarray  # sum of per-object terms, before smoothing
-    repulsive_smoothed: np.ndarray  # after Gaussian smoothing (== repulsive when sigma is 0)
-    attractive: np.ndarray
+    repulsive_smoothed: np.ndarray  # after Gaussian smoothing (is repulsive when sigma is 0)
     goal_distance: np.ndarray  # D_goal in metres, as the attraction measures it
-    walk_length: np.ndarray  # metres of the walk D_goal measures (== goal_distance unless danger-weighted)
+    walk_length: np.ndarray  # metres of the walk D_goal measures (is goal_distance unless danger-weighted)
     reached: np.ndarray | None  # where the walk reaches (None: straight-line attraction, everywhere)
-    total: np.ndarray  # attractive + repulsive_smoothed (or the paper's sign)
     params: FieldParams
+
+    @property
+    def attractive(self) -> np.ndarray:
+        """``0.5 * k_att * D_goal``."""
+        return np.float32(0.5 * self.params.k_att) * self.goal_distance
+
+    @property
+    def total(self) -> np.ndarray:
+        """``attractive + repulsive_smoothed``, or the paper's ``repulsive_smoothed - attractive``."""
+        att = self.attractive
+        return att + self.repulsive_smoothed if self.params.sign == "standard" else self.repulsive_smoothed - att
 
 
 def build_fields(labels: np.ndarray, goal: tuple[int, int], coefficients: Mapping[int, float],
@@ -95,8 +108,5 @@ def build_fields(labels: np.ndarray, goal: tuple[int, int], coefficients: Mappin
     else:
         dist = walk = goal_distance(labels.shape, goal, resolution)
         reached = None
-    att = attractive_field(labels.shape, goal, resolution, params.k_att, distance=dist)
-    total = att + rep_s if params.sign == "standard" else rep_s - att
-    return PotentialFields(repulsive=rep, repulsive_smoothed=rep_s, attractive=att, goal_distance=dist,
-                           walk_length=walk, reached=reached, total=total.astype(np.float32, copy=False),
-                           params=params)
+    return PotentialFields(repulsive=rep, repulsive_smoothed=rep_s, goal_distance=dist, walk_length=walk,
+                           reached=reached, params=params)

@@ -60,6 +60,13 @@ def path_document(grid: Grid, plan) -> dict[str, Any]:
     }
 
 
+def _walk_contours(fields: Any) -> dict[str, Any]:
+    """plan_figure's contour arguments: the walking distance, when the attraction measured one."""
+    if fields is None or fields.reached is None:
+        return {}
+    return {"goal_distance": fields.goal_distance, "reached": fields.reached}
+
+
 def write_outputs(out_dir: str | Path, grid: Grid, plans: Sequence[Any], chosen: Any,
                   families: Sequence[Mapping[str, Any]], mission: Mapping[str, Any], *,
                   reproducible: bool = False, field_figures: bool = False) -> dict[str, Path]:
@@ -75,8 +82,7 @@ def write_outputs(out_dir: str | Path, grid: Grid, plans: Sequence[Any], chosen:
     field = fields.repulsive_smoothed if fields is not None else None
     title = f"{mission.get('model', '')} {('— ' + grid.storey) if grid.storey else ''}".strip()
     fig = plan_figure(grid, [(p.params.get("label", p.planner), p.waypoints) for p in plans], coefficients,
-                      field=field, title=title, goal_distance=fields.goal_distance if fields is not None else None,
-                      reached=fields.reached if fields is not None else None)
+                      field=field, title=title, **_walk_contours(fields))
     files["plan"] = save(fig, out / "plan.png")
     files["explanation"] = write_text(out / "explanation.md",
                                       explain(next(r for r in report["results"] if r["planner"] == chosen.planner),

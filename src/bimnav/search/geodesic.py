@@ -21,7 +21,7 @@ _FLOATS = (np.dtype(np.float32), np.dtype(np.float64))
 
 def geodesic_distance(walkable: Any, source: tuple[int, int], *, cost: Any = None,
                       diagonal_cost: float = math.sqrt(2), allow_corner_cutting: bool = False,
-                      return_length: bool = False) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+                      return_length: bool = False, dtype: Any = np.float64) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """Length in cells of the shortest 8-connected walk from ``source`` to every cell.
 
     The walk moves like the planners do (orthogonal step 1, diagonal step about sqrt(2), no
@@ -48,19 +48,21 @@ def geodesic_distance(walkable: Any, source: tuple[int, int], *, cost: Any = Non
     return_length : bool
         Also return the length in cells of each cell's cheapest walk (with ``cost``, longer
         than the shortest walk where it goes round dear cells).
+    dtype : {float64, float32}
+        Of the returned arrays (float32 halves their memory).
 
     Returns
     -------
-    distance : ndarray of float64, shape (rows, cols)
+    distance : ndarray of dtype, shape (rows, cols)
         ``inf`` on blocked cells and on cells the source cannot reach.
-    length : ndarray of float64, shape (rows, cols)
+    length : ndarray of dtype, shape (rows, cols)
         Only with ``return_length``.
 
     Raises
     ------
     InputError
         ``cost`` of the wrong shape, or not finite and within [1, 1000] on walkable cells;
-        ``diagonal_cost`` outside [1, 2].
+        ``diagonal_cost`` outside [1, 2]; another ``dtype``.
     MissionError
         ``source`` outside the grid or not walkable.
 
@@ -78,6 +80,9 @@ def geodesic_distance(walkable: Any, source: tuple[int, int], *, cost: Any = Non
     check_size(mask)
     row, col = check_cell(mask, source, "source")
     diagonal_units = int(math.floor(ORTHOGONAL_UNITS * check_diagonal_cost(diagonal_cost, "octile") + 1e-9))
+    out_dtype = np.dtype(dtype)
+    if out_dtype not in _FLOATS:
+        raise InputError(f"dtype must be float64 or float32, got {dtype!r}")
     weighted = cost is not None
     free = padded_flat(mask)
     density = np.ones(free.size if weighted else 1, dtype=np.float32)
@@ -95,10 +100,10 @@ def geodesic_distance(walkable: Any, source: tuple[int, int], *, cost: Any = Non
         if chamfer_dijkstra(free, width, flat_index((row, col), width), ORTHOGONAL_UNITS, diagonal_units,
                             density, weighted, bool(allow_corner_cutting), dist, walked, pool) != POOL_FULL:  # fmt: skip
             break
-    out = _cells(dist, mask.shape)
+    out = _cells(dist, mask.shape, out_dtype)
     if not return_length:
         return out
-    return out, (_cells(walked, mask.shape) if weighted else out.copy())
+    return out, (_cells(walked, mask.shape, out_dtype) if weighted else out.copy())
 
 
 def _density(values: Any, mask: np.ndarray, out: np.ndarray) -> bool:
@@ -108,8 +113,8 @@ def _density(values: Any, mask: np.ndarray, out: np.ndarray) -> bool:
     return bool(fill_density(values, mask, out, MAX_DENSITY))
 
 
-def _cells(units: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+def _cells(units: np.ndarray, shape: tuple[int, int], dtype: np.dtype) -> np.ndarray:
     """Padded flat integer units as an unpadded float array in cells, inf where not reached."""
-    out = np.empty(shape, dtype=np.float64)
+    out = np.empty(shape, dtype=dtype)
     units_to_cells(units, shape[0], shape[1], float(ORTHOGONAL_UNITS), out)
     return out
