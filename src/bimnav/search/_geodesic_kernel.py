@@ -107,7 +107,10 @@ def chamfer_dijkstra(free, width, source, orthogonal, diagonal, density, weighte
 
 @njit(cache=True)
 def fill_density(values, walkable, out, top):  # pragma: no cover - compiled
-    """Copy ``values`` into the padded flat ``out`` (1 off the floor); False if a walkable value is outside [1, top] or NaN."""
+    """Copy ``values`` into the padded flat ``out`` (1 off the floor).
+
+    Returns False if a walkable cell's value is NaN or outside ``[1, top]``.
+    """
     rows, cols = walkable.shape
     width = cols + 2
     ok = True
@@ -124,7 +127,7 @@ def fill_density(values, walkable, out, top):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def units_to_cells(units, rows, cols, per_cell, out):  # pragma: no cover - compiled
-    """Unpad the flat integer ``units`` into ``out`` (rows, cols) as cells: ``units / per_cell``, inf if unreached."""
+    """Unpad the flat integer ``units`` into ``out`` (rows, cols): ``units / per_cell``, inf if unreached."""
     width = cols + 2
     for r in range(rows):
         for c in range(cols):

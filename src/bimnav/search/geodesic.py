@@ -21,7 +21,8 @@ _FLOATS = (np.dtype(np.float32), np.dtype(np.float64))
 
 def geodesic_distance(walkable: Any, source: tuple[int, int], *, cost: Any = None,
                       diagonal_cost: float = math.sqrt(2), allow_corner_cutting: bool = False,
-                      return_length: bool = False, dtype: Any = np.float64) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+                      return_length: bool = False,
+                      dtype: Any = np.float64) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """Length in cells of the shortest 8-connected walk from ``source`` to every cell.
 
     The walk moves like the planners do (orthogonal step 1, diagonal step about sqrt(2), no
@@ -107,7 +108,10 @@ def geodesic_distance(walkable: Any, source: tuple[int, int], *, cost: Any = Non
 
 
 def _density(values: Any, mask: np.ndarray, out: np.ndarray) -> bool:
-    """Fill the kernel's padded float32 densities; False if ``values`` is not a ready float array or is out of range."""
+    """Fill the kernel's padded float32 densities.
+
+    Returns False if ``values`` is not a float array of the grid's shape, or is out of range.
+    """
     if not (isinstance(values, np.ndarray) and values.shape == mask.shape and values.dtype in _FLOATS):
         return False
     return bool(fill_density(values, mask, out, MAX_DENSITY))
