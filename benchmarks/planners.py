@@ -123,6 +123,13 @@ def _astar_octile(case: Case, inputs: Inputs) -> Run:
     return lambda: _result(astar(case.walkable, case.start, case.goal, heuristic="octile"))
 
 
+@register("astar-geodesic", note="walking-distance heuristic (its transform timed too), same costs")
+def _astar_geodesic(case: Case, inputs: Inputs) -> Run:
+    from bimnav.search import astar
+
+    return lambda: _result(astar(case.walkable, case.start, case.goal, heuristic="geodesic"))
+
+
 @register("astar-unit", model="unit", note="pyastar2d's model: diagonal 1, chebyshev, corner cutting")
 def _astar_unit(case: Case, inputs: Inputs) -> Run:
     from bimnav.search import astar
@@ -202,6 +209,14 @@ def _cost_astar(case: Case, inputs: Inputs) -> Run:
     from bimnav.search import cost_astar
 
     return lambda: _result(cost_astar(case.walkable, case.start, case.goal, inputs.potential, 1.0))
+
+
+@register("cost_astar-geodesic", note="same cost, walking-distance heuristic (transform timed too)")
+def _cost_astar_geodesic(case: Case, inputs: Inputs) -> Run:
+    from bimnav.search import cost_astar
+
+    return lambda: _result(cost_astar(case.walkable, case.start, case.goal, inputs.potential, 1.0,
+                                      heuristic="geodesic"))  # fmt: skip
 
 
 def _dijkstra(case: Case, diagonal_cost: float, cutting: bool) -> Run:

@@ -29,6 +29,8 @@ RATIOS = [
     ("mhastar-paper", "astar", "SMHA*, paper's straight lines / A*", None),
     ("mission-mha", "astar", "fields + guides + SMHA* / A*", None),
     ("cost_astar", "astar", "cost-aware A* / A*", None),
+    ("astar-geodesic", "astar", "A*, walking-distance heuristic / A*", None),
+    ("cost_astar-geodesic", "cost_astar", "cost-aware A*, walking distance / itself", None),
     ("astar", "scipy-dijkstra", "A* / scipy Dijkstra", None),
 ]
 

@@ -49,7 +49,7 @@ class SearchParams(BaseModel):
     anchor: Literal["euclidean", "geodesic"] = Field("geodesic", description="MHA* anchor heuristic: the paper's straight line or the walking distance (same bound, far fewer expansions on floors of rooms)")
     apf_weight: float = Field(6.0, ge=0.0, le=1e4, description="weight of U_rep in the D_goal+potential MHA* heuristic (the APF guide itself weighs it 2/k_att)")
     alpha: float = Field(1.0, ge=0.0, le=1e4, description="cost-aware A*: edge cost = length * (1 + alpha * U_rep)")
-    heuristic: Literal["euclidean", "octile"] = "euclidean"
+    heuristic: Literal["euclidean", "octile", "geodesic"] = Field("euclidean", description="A* and cost-aware A* heuristic: the paper's straight line, octile, or the walking distance (same optimal path, far fewer expansions on floors of rooms)")
     allow_corner_cutting: bool = False
     max_expansions: int | None = Field(None, gt=0)
     time_budget_s: float | None = Field(None, gt=0)

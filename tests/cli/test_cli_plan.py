@@ -169,3 +169,18 @@ def test_evaluate_json(capsys, shared_ifc):
             assert set(doc["planners"][name][key]) == {"median", "p10", "p90"}
     if doc["missions"]:
         assert doc["planners"]["mha_smooth"]["length_ratio"]["median"] >= 1.0
+
+
+@pytest.mark.parametrize("planner", ["astar", "cost"])
+def test_walking_distance_heuristic_keeps_the_optimum_with_fewer_expansions(tmp_path, planner):
+    reports = {}
+    for heuristic in ("euclidean", "geodesic"):
+        out = tmp_path / heuristic
+        assert main(["plan", CORRIDOR, "--start", "0.8,1.25", "--goal", "8.75,8.3", "--planner", planner,
+                     "--heuristic", heuristic, "--out", str(out), "--quiet"]) == 0
+        reports[heuristic] = json.loads((out / "report.json").read_text())
+    straight, walking = reports["euclidean"], reports["geodesic"]
+    assert walking["params"]["search"]["heuristic"] == "geodesic"
+    key = "path_length_m" if planner == "astar" else "cost"
+    assert walking[key] == pytest.approx(straight[key], rel=1e-9)
+    assert walking["expansions"] < straight["expansions"]

@@ -38,7 +38,7 @@ def test_open_grid_diagonal_is_exact():
     assert len(r.path) == 10
 
 
-@pytest.mark.parametrize("heuristic", ["euclidean", "octile", "zero"])
+@pytest.mark.parametrize("heuristic", ["euclidean", "octile", "zero", "geodesic"])
 def test_office_matches_dijkstra(heuristic):
     free = office()
     r = astar(free, (0, 0), (19, 29), heuristic=heuristic)
@@ -57,14 +57,15 @@ def test_no_corner_cutting_by_default():
 
 def test_heuristics_agree_and_guidance_helps():
     free = office()
-    results = {h: astar(free, (0, 0), (19, 29), heuristic=h) for h in ["euclidean", "octile", "zero"]}
+    results = {h: astar(free, (0, 0), (19, 29), heuristic=h) for h in ["euclidean", "octile", "zero", "geodesic"]}
     lengths = {h: r.length for h, r in results.items()}
     assert max(lengths.values()) - min(lengths.values()) < 1e-9
     assert results["octile"].expansions <= results["euclidean"].expansions <= results["zero"].expansions
+    assert results["geodesic"].expansions < results["octile"].expansions
 
 
 @settings(max_examples=150, deadline=None)
-@given(missions(), st.sampled_from(["euclidean", "octile", "zero"]), st.booleans())
+@given(missions(), st.sampled_from(["euclidean", "octile", "zero", "geodesic"]), st.booleans())
 def test_random_grids_match_dijkstra(mission, heuristic, cutting):
     free, start, goal, _ = mission
     r = astar(free, start, goal, heuristic=heuristic, allow_corner_cutting=cutting)
@@ -79,7 +80,7 @@ def test_random_grids_match_dijkstra(mission, heuristic, cutting):
 
 
 @settings(max_examples=100, deadline=None)
-@given(missions(), st.sampled_from(["octile", "chebyshev"]), st.sampled_from([1.0, 1.2, 1.5, 2.0]))
+@given(missions(), st.sampled_from(["octile", "chebyshev", "geodesic"]), st.sampled_from([1.0, 1.2, 1.5, 2.0]))
 def test_other_diagonal_costs_match_dijkstra(mission, heuristic, diagonal_cost):
     free, start, goal, _ = mission
     if heuristic == "chebyshev" and diagonal_cost != 1.0:
@@ -113,6 +114,8 @@ def test_unreachable_goal_is_a_result_not_an_exception():
     assert isinstance(r, SearchResult)
     assert not r.found and r.status == "no_path" and r.path.shape == (0, 2)
     assert r.expansions == 10  # the whole left part was searched
+    walk = astar(free, (0, 0), (4, 4), heuristic="geodesic")
+    assert not walk.found and walk.status == "no_path" and walk.expansions == 0  # known before searching
 
 
 def test_start_equals_goal():
@@ -151,7 +154,7 @@ def test_bad_start_or_goal_raise_mission_error(start, goal, words):
 
 @pytest.mark.parametrize(
     "kwargs, words",
-    [({"heuristic": "manhattan"}, "unknown heuristic"), ({"heuristic": "euclidean", "diagonal_cost": 1.0}, "overestimates"),
+    [({"heuristic": "manhattan"}, "unknown heuristic"), ({"heuristic": "manhattan"}, "geodesic"), ({"heuristic": "euclidean", "diagonal_cost": 1.0}, "overestimates"),
      ({"diagonal_cost": 3.0}, "between 1 and 2"), ({"max_expansions": -1}, "max_expansions"),
      ({"time_budget_s": 0}, "time_budget_s")],
 )  # fmt: skip

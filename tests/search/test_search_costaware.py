@@ -29,7 +29,7 @@ def exposure(path: np.ndarray, cost: np.ndarray) -> float:
 
 
 @settings(max_examples=150, deadline=None)
-@given(costed_missions(), st.sampled_from([0.5, 1.0, 4.0, 20.0]), st.sampled_from(["euclidean", "octile"]))
+@given(costed_missions(), st.sampled_from([0.5, 1.0, 4.0, 20.0]), st.sampled_from(["euclidean", "octile", "geodesic"]))
 def test_weighted_cost_matches_dijkstra(mission, alpha, heuristic):
     free, start, goal, cost = mission
     r = cost_astar(free, start, goal, cost, alpha, heuristic=heuristic)

@@ -81,6 +81,9 @@ def add_planner_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--w1", type=float, default=s.w1, help=f"MHA* heuristic inflation (default {s.w1})")
     g.add_argument("--w2", type=float, default=s.w2, help=f"MHA* inadmissible/anchor factor (default {s.w2})")
     g.add_argument("--variant", choices=["shared", "independent"], default=s.variant, help="MHA* variant")
+    g.add_argument("--heuristic", choices=["euclidean", "octile", "geodesic"], default=s.heuristic,
+                   help=f"A* and cost-aware A* heuristic (default {s.heuristic}, the paper's; geodesic: walking "
+                        "distance, same paths, faster on large floors of rooms)")
     g.add_argument("--anchor", choices=["euclidean", "geodesic"], default=s.anchor,
                    help=f"MHA* anchor heuristic: straight line or walking distance (default {s.anchor})")
     g.add_argument("--apf-weight", type=float, default=s.apf_weight, help="weight of U_rep in the MHA* mix heuristic")
@@ -108,7 +111,8 @@ def field_params(args: argparse.Namespace) -> FieldParams:
 
 
 def search_params(args: argparse.Namespace) -> SearchParams:
-    return _valid(SearchParams, dict(w1=args.w1, w2=args.w2, variant=args.variant, anchor=args.anchor, apf_weight=args.apf_weight,
+    return _valid(SearchParams, dict(w1=args.w1, w2=args.w2, variant=args.variant, anchor=args.anchor,
+                                     heuristic=args.heuristic, apf_weight=args.apf_weight,
                                      alpha=args.alpha, allow_corner_cutting=args.corner_cutting,
                                      max_expansions=args.max_expansions, time_budget_s=args.time_budget), "search")
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from ._grid8 import NEED_ROOM, NO_PATH, OK, PAUSED, ROOM, heuristic, neighbour_offsets
+from ._grid8 import NEED_ROOM, NO_PATH, OK, PAUSED, ROOM, TABLE, heuristic, neighbour_offsets
 from ._heap import CELL_MASK, order_key, pop, push, tie_item
 
 
@@ -23,6 +23,7 @@ def astar_run(
     goal,
     diagonal_cost,
     heuristic_kind,
+    h_table,
     allow_corner_cutting,
     multiplier,
     use_multiplier,
@@ -42,7 +43,8 @@ def astar_run(
     ``parent``, ``closed`` are per-cell state, ``heaps[0, :size]`` the open heap and
     ``stack[:depth]`` the equal-f stack (the start goes there first). A step into
     cell ``t`` costs 1 or ``diagonal_cost``, times ``multiplier[t]`` if
-    ``use_multiplier``.
+    ``use_multiplier``. With ``heuristic_kind == TABLE`` the heuristic of cell ``t`` is
+    ``h_table[t]`` (a consistent per-cell distance, e.g. the walking distance).
 
     Returns ``(status, size, depth, expansions)``: ``OK`` (goal reached), ``NO_PATH``
     (open list empty), ``NEED_ROOM`` (grow ``heaps`` or ``stack`` and call again) or
@@ -74,7 +76,10 @@ def astar_run(
         row = s // width
         col = s - row * width
         gs = g[s]
-        fs = gs + heuristic(heuristic_kind, row, col, goal_row, goal_col, diagonal_cost)
+        if heuristic_kind == TABLE:
+            fs = gs + h_table[s]
+        else:
+            fs = gs + heuristic(heuristic_kind, row, col, goal_row, goal_col, diagonal_cost)
         for k in range(8):
             t = s + step[k]
             if not free[t]:
@@ -91,7 +96,11 @@ def astar_run(
             if candidate < g[t]:
                 g[t] = candidate
                 parent[t] = s
-                f = candidate + heuristic(heuristic_kind, row + drow[k], col + dcol[k], goal_row, goal_col, diagonal_cost)
+                if heuristic_kind == TABLE:
+                    f = candidate + h_table[t]
+                else:
+                    f = candidate + heuristic(heuristic_kind, row + drow[k], col + dcol[k], goal_row, goal_col,
+                                              diagonal_cost)  # fmt: skip
                 if f <= fs:
                     stack[depth] = t
                     depth += 1

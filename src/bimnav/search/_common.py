@@ -76,13 +76,13 @@ def check_diagonal_cost(diagonal_cost: float, heuristic: str) -> float:
     return d
 
 
-def heuristic_kind(heuristic: str) -> int:
-    """The kernel code of a heuristic name, or an :class:`InputError`."""
+def heuristic_kind(heuristic: str, extra: tuple[str, ...] = ()) -> int:
+    """The kernel code of a heuristic name, or an :class:`InputError` listing it and ``extra`` names."""
     try:
         return HEURISTICS[heuristic]
     except (KeyError, TypeError):
         raise InputError(
-            f"unknown heuristic {heuristic!r}", f"choose one of {', '.join(sorted(HEURISTICS))}"
+            f"unknown heuristic {heuristic!r}", f"choose one of {', '.join(sorted([*HEURISTICS, *extra]))}"
         ) from None
 
 

@@ -21,11 +21,13 @@ from ._common import (
     run_in_chunks,
     unflatten,
 )
-from ._grid8 import NEED_ROOM, OK, ROOM, STATUS_NAMES, walk_back
+from ._grid8 import NEED_ROOM, OK, ROOM, STATUS_NAMES, TABLE, walk_back
 from ._heap import grown, new_heaps
+from .geodesic import geodesic_distance
 from .result import SearchResult, path_length
 
 _NO_MULTIPLIER = np.ones(1, dtype=np.float64)
+_NO_TABLE = np.zeros(1, dtype=np.float64)
 
 
 def astar(
@@ -47,10 +49,14 @@ def astar(
         True where the robot may stand.
     start, goal : (row, col)
         Cells to connect; both must be inside the grid and walkable.
-    heuristic : {"euclidean", "octile", "chebyshev", "zero"}
+    heuristic : {"euclidean", "octile", "chebyshev", "zero", "geodesic"}
         Distance estimate in cells. "euclidean" is the bimnav paper's baseline;
-        "octile" is the tightest for these step costs; "chebyshev" suits
-        ``diagonal_cost=1`` (pyastar2d's cost model); "zero" turns A* into Dijkstra.
+        "octile" is the tightest straight-line one for these step costs; "chebyshev"
+        suits ``diagonal_cost=1`` (pyastar2d's cost model); "zero" turns A* into
+        Dijkstra; "geodesic" is the walking distance round walls
+        (:func:`bimnav.search.geodesic_distance`, a linear-time transform first), still
+        consistent, so the path stays optimal while the search expands little more than
+        the path on floors of rooms.
     diagonal_cost : float
         Cost of a diagonal step (orthogonal steps cost 1), between 1 and 2.
     allow_corner_cutting : bool
@@ -119,14 +125,24 @@ def run_astar(
     check_size(mask)
     start_rc = check_cell(mask, start, "start")
     goal_rc = check_cell(mask, goal, "goal")
-    kind = heuristic_kind(heuristic)
-    diag = check_diagonal_cost(diagonal_cost, heuristic)
+    geodesic = heuristic == "geodesic"
+    kind = TABLE if geodesic else heuristic_kind(heuristic, extra=("geodesic",))
+    diag = check_diagonal_cost(diagonal_cost, "octile" if geodesic else heuristic)
     cap, budget = limits(max_expansions, time_budget_s)
     if start_rc == goal_rc:
         return SearchResult(
             path=np.array([start_rc], dtype=np.int64), length=0.0, cost=0.0, expansions=0,
             bound=1.0, found=True, status="ok", time_s=time.perf_counter() - t0, planner=planner,
         )  # fmt: skip
+    table = _NO_TABLE
+    if geodesic:
+        walk = geodesic_distance(mask, goal_rc, diagonal_cost=diag, allow_corner_cutting=bool(allow_corner_cutting))
+        if math.isinf(walk[start_rc]):  # the walking distance already shows the goal out of reach
+            return SearchResult(
+                path=np.zeros((0, 2), np.int64), length=math.inf, cost=math.inf, expansions=0, bound=1.0,
+                found=False, status="no_path", time_s=time.perf_counter() - t0, planner=planner,
+            )  # fmt: skip
+        table = np.pad(walk, 1, constant_values=np.inf).ravel()
 
     free = padded_flat(mask)
     width = mask.shape[1] + 2
@@ -143,7 +159,7 @@ def run_astar(
     def step(stop_at: int) -> tuple[int, int]:
         while True:
             code, state["size"], state["depth"], expansions = astar_run(
-                free, width, goal_i, diag, kind, bool(allow_corner_cutting), mult, multiplier is not None,
+                free, width, goal_i, diag, kind, table, bool(allow_corner_cutting), mult, multiplier is not None,
                 g, parent, closed, state["heaps"], state["size"], state["stack"], state["depth"],
                 state.setdefault("expansions", 0), stop_at,
             )  # fmt: skip

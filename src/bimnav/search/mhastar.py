@@ -23,7 +23,7 @@ from ._common import (
     run_in_chunks,
     unflatten,
 )
-from ._grid8 import HEURISTICS, NEED_ROOM, NO_PATH, OK, STATUS_NAMES, TABLE, heuristic, walk_back
+from ._grid8 import NEED_ROOM, NO_PATH, OK, STATUS_NAMES, TABLE, heuristic, walk_back
 from ._heap import grown, new_heaps, push_value
 from ._mha_kernel import fill_guide, imhastar_run, smhastar_run
 from .astar import initial_capacity
@@ -122,10 +122,7 @@ def mhastar(
     if variant not in VARIANTS:
         raise InputError(f"unknown MHA* variant {variant!r}", "choose 'shared' or 'independent'")
     geodesic_anchor = anchor_heuristic == "geodesic"
-    if not geodesic_anchor and anchor_heuristic not in HEURISTICS:
-        raise InputError(f"unknown anchor heuristic {anchor_heuristic!r}",
-                         f"choose one of {', '.join(sorted([*HEURISTICS, 'geodesic']))}")
-    kind = TABLE if geodesic_anchor else heuristic_kind(anchor_heuristic)
+    kind = TABLE if geodesic_anchor else heuristic_kind(anchor_heuristic, extra=("geodesic",))
     diag = check_diagonal_cost(diagonal_cost, "octile" if geodesic_anchor else anchor_heuristic)
     cap, budget = limits(max_expansions, time_budget_s)
     if isinstance(heuristics, np.ndarray) and heuristics.ndim == 2:
