@@ -45,8 +45,12 @@ def walking_distance(walkable: np.ndarray, goal: tuple[int, int], resolution: fl
     """
     from ..search.geodesic import geodesic_distance
 
-    cells, length = geodesic_distance(walkable, goal, cost=cost, allow_corner_cutting=allow_corner_cutting,
-                                      return_length=True, dtype=np.float32)
+    if cost is None:  # the walk's cost is its length: one array serves as both
+        cells = geodesic_distance(walkable, goal, allow_corner_cutting=allow_corner_cutting, dtype=np.float32)
+        length = None
+    else:
+        cells, length = geodesic_distance(walkable, goal, cost=cost, allow_corner_cutting=allow_corner_cutting,
+                                          return_length=True, dtype=np.float32)
     reached = np.isfinite(cells)
     unreached = np.nonzero(~reached)
 
@@ -58,7 +62,8 @@ def walking_distance(walkable: np.ndarray, goal: tuple[int, int], resolution: fl
         out *= np.float32(resolution)
         return out
 
-    return Walk(metres(cells), metres(length), reached)
+    distance = metres(cells)
+    return Walk(distance, distance if length is None else metres(length), reached)
 
 
 def attractive_field(shape: tuple[int, int], goal: tuple[int, int], resolution: float,
