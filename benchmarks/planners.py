@@ -76,16 +76,17 @@ def pipeline_mha_inputs(case: Case, attraction: str | None = None) -> tuple[list
     repulsive potential ``k_rep * c * exp(-D / 0.3 m)`` is smoothed with sigma 0.5 m and the
     attraction measures the danger-weighted walking
     distance (:func:`bimnav.fields.build_fields`), and
-    :func:`bimnav.pipeline.mha_heuristics` turns the fields into the APF guide and
+    :func:`bimnav.fields.mha_guides` turns the fields into the APF guide and
     the D_goal + ``apf_weight`` x repulsion guide, in cells. ``w1``, ``w2`` and the anchor
-    are :class:`bimnav.pipeline.SearchParams`' defaults. ``attraction="euclidean"`` gives
+    are :class:`bimnav.mission.SearchParams`' defaults. ``attraction="euclidean"`` gives
     the paper's straight-line guides instead.
     """
-    from bimnav.pipeline import SearchParams, mha_heuristics
+    from bimnav.fields import mha_guides
+    from bimnav.mission import SearchParams
 
     fields = _pipeline_fields(case, attraction)
     search_params = SearchParams()
-    heuristics = mha_heuristics(fields, case.start, RESOLUTION_M, search_params.apf_weight)
+    heuristics = mha_guides(fields, case.start, RESOLUTION_M, search_params.apf_weight)
     return heuristics, search_params.w1, search_params.w2, search_params.anchor
 
 

@@ -7,12 +7,17 @@ The pipeline, one plain function per step::
     dangers = bimnav.assess(scene.families())           # semantics/: danger per family, with reasons
     plan = bimnav.plan(grid, (1.0, 2.0), (6.0, 3.5),    # fields/ + search/: APF and MHA*
                        dangers={d.family: d.danger for d in dangers})
-    plan.metrics["ado_m"]                               # report/: metrics, figures, explanation
+    plan.metrics["ado_m"]                               # metrics.py
+
+or the whole mission in one call, as every command runs it::
+
+    result = bimnav.run_mission("model.ifc", bimnav.MissionConfig(planners=("mha",)),
+                                start=(1.0, 2.0), goal=(6.0, 3.5))
 """
 
 from . import _jit  # noqa: F401  (numba cache directory, before anything compiles)
 
-__version__ = "0.1.0"
+from ._version import __version__  # noqa: E402
 
 from .errors import (  # noqa: E402
     AssessorError,
@@ -29,7 +34,7 @@ from .fields import FieldParams  # noqa: E402
 from .floorplan import Band, floorplan  # noqa: E402
 from .grid import Grid  # noqa: E402
 from .io import load  # noqa: E402
-from .pipeline import Plan, SearchParams, plan  # noqa: E402
+from .mission import Floor, MissionConfig, MissionResult, Plan, SearchParams, plan, prepare_floor, run_mission  # noqa: E402
 from .scene import Family, Scene, SceneObject, Storey  # noqa: E402
 
 
@@ -43,5 +48,5 @@ def assess(families, assessor: str = "rules", **options):
 __all__ = [
     "AssessorError", "BimnavError", "InputError", "MissionError", "NoPathError", "OutputError",
     "ResourceLimitError", "StoreyError", "UnsupportedFormatError", "FieldParams", "Band", "floorplan", "Grid",
-    "load", "Plan", "SearchParams", "plan", "Family", "Scene", "SceneObject", "Storey", "assess",
+    "load", "Floor", "MissionConfig", "MissionResult", "Plan", "SearchParams", "plan", "prepare_floor", "run_mission", "Family", "Scene", "SceneObject", "Storey", "assess",
 ]

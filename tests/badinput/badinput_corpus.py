@@ -15,7 +15,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pydantic
 import tiny_ifc
 
 import bimnav
@@ -275,14 +274,11 @@ CASES: list[Case] = [
          NoPathError, "cannot be reached", {"door": {"D1": "closed"}, "robot_radius": 0.1}),
     Case("robot-radius-negative", GOOD_SCENE, InputError, "robot radius", {"robot_radius": -0.2}),
     Case("robot-radius-huge", GOOD_SCENE, InputError, "robot radius", {"robot_radius": 50.0}),
-    Case("field-decay-zero", GOOD_SCENE, InputError, "decay", {"field": {"decay_m": 0.0}},
-         lib_exc=pydantic.ValidationError),
+    Case("field-decay-zero", GOOD_SCENE, InputError, "decay", {"field": {"decay_m": 0.0}}),
     Case("field-default-danger-out-of-range", GOOD_SCENE, InputError, "default_danger",
-         {"field": {"default_danger": 2.0}}, lib_exc=pydantic.ValidationError),
-    Case("field-k-rep-negative", GOOD_SCENE, InputError, "k_rep", {"field": {"k_rep": -1.0}},
-         lib_exc=pydantic.ValidationError),
-    Case("field-detour-weight-negative", GOOD_SCENE, InputError, "detour_weight", {"field": {"detour_weight": -0.5}},
-         lib_exc=pydantic.ValidationError),
+         {"field": {"default_danger": 2.0}}),
+    Case("field-k-rep-negative", GOOD_SCENE, InputError, "k_rep", {"field": {"k_rep": -1.0}}),
+    Case("field-detour-weight-negative", GOOD_SCENE, InputError, "detour_weight", {"field": {"detour_weight": -0.5}}),
     # danger overrides (manual file)
     Case("manual-danger-too-high", GOOD_SCENE, InputError, "outside [0, 1]", {"manual": manual("Grinder: 1.5\n")}),
     Case("manual-danger-negative", GOOD_SCENE, InputError, "outside [0, 1]", {"manual": manual("Grinder: -0.1\n")}),
@@ -325,36 +321,42 @@ def output_dir(case: Case, tmp: Path) -> Path:
     return maker(tmp) if maker else tmp / "out"
 
 
+def library_config(case: Case, tmp: Path) -> bimnav.MissionConfig:
+    """The :class:`bimnav.MissionConfig` the CLI builds for this case."""
+    o = case.options
+    floor = {k2: o[k1] for k1, k2 in (("storey", "storey"), ("resolution", "resolution_m"), ("door", "doors"))
+             if k1 in o}
+    robot = {k2: o[k1] for k1, k2 in (("robot_height", "height_m"), ("floor_clearance", "floor_clearance_m"),
+                                      ("robot_radius", "radius_m")) if k1 in o}
+    danger: dict[str, Any] = {}
+    if "manual" in o:
+        danger.update(assessor="manual", manual_file=o["manual"](tmp))
+    if "assessor" in o:
+        danger["assessor"] = o["assessor"]
+    if "overrides" in o:
+        danger["overrides"] = o["overrides"](tmp)
+    return bimnav.MissionConfig(floor=floor, robot=robot, danger=danger, fields=o.get("field", {}),
+                                outputs={"reproducible": True})
+
+
 def run_library(case: Case, tmp: Path) -> Any:
     """The library calls the CLI makes for this case, in the same order."""
-    from bimnav.cli.export import export_floor
+    from bimnav.export.mission import export_floor
     from bimnav.report.write import write_outputs
 
     o = case.options
     out = output_dir(case, tmp)
     if case.command == "export" and "min_speed_percent" in o:
-        from bimnav.io.nav2 import filter_info_params
+        from bimnav.export.nav2 import filter_info_params
 
         filter_info_params(min_speed_percent=o["min_speed_percent"])
-    fp = bimnav.FieldParams(**o.get("field", {}))
+    config = library_config(case, tmp)
     model = case.model(tmp)
-    scene = bimnav.load(model, **({"progress": False} if str(model).endswith(".ifc") else {}))
-    band = bimnav.Band(height=o.get("robot_height", 1.0), clearance=o.get("floor_clearance", 0.05))
-    grid = bimnav.floorplan(scene, storey=o.get("storey"), resolution=o.get("resolution", 0.05), band=band,
-                            door_states=o.get("door"))
-    dangers = None
-    if {"manual", "overrides", "assessor"} & set(o):
-        options = {"manual_file": o["manual"](tmp)} if "manual" in o else {}
-        if "overrides" in o:
-            options["overrides"] = o["overrides"](tmp)
-        assessor = "manual" if "manual" in o else o.get("assessor", "rules")
-        ratings = bimnav.assess(scene.families(), assessor, **options)
-        dangers = {d.family: d.danger for d in ratings}
     if case.command == "export":
-        return export_floor(out, grid, dangers, fp)
-    plan = bimnav.plan(grid, o.get("start", START), o.get("goal", GOAL), robot_radius=o.get("robot_radius", 0.2),
-                       dangers=dangers, field_params=fp)
-    return write_outputs(out, grid, [plan], plan, [], {"model": str(model)})
+        floor = bimnav.prepare_floor(model, config)
+        return export_floor(out, floor.grid, floor.danger_of, config.fields, floor.danger_rows)
+    result = bimnav.run_mission(model, config, start=o.get("start", START), goal=o.get("goal", GOAL))
+    return write_outputs(out, result)
 
 
 def cli_argv(case: Case, tmp: Path) -> list[str]:

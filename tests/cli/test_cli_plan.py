@@ -29,7 +29,7 @@ def test_plan_writes_report_path_and_picture(tmp_path, capsys, planner):
     assert rc == 0
     report = json.loads((out / "report.json").read_text())
     assert REPORT_KEYS <= set(report)
-    assert report["planner"] == {"astar": "astar", "mha": "mha_danger", "cost": "cost"}[planner]
+    assert report["planner"] == planner
     assert report["bound"] == (2.25 if planner == "mha" else 1.0)
     assert {f["family"] for f in report["families"]} >= {"Grinder", "Chair-Breuer", "Other Robot"}
     path = json.loads((out / "path.json").read_text())
@@ -37,7 +37,8 @@ def test_plan_writes_report_path_and_picture(tmp_path, capsys, planner):
     assert np.hypot(*(wp[0] - [0.8, 1.25])) < 0.05 and np.hypot(*(wp[-1] - [8.75, 8.3])) < 0.05
     assert path["length_m"] == pytest.approx(report["path_length_m"], abs=1e-6)
     assert (out / "plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "keeps away from" in (out / "explanation.md").read_text() or planner == "astar"
+    if planner != "astar":  # naive A* keeps away from nothing on purpose
+        assert "keeps away from" in (out / "explanation.md").read_text()
     assert not list(out.glob("*.part"))
     assert "ADO" in capsys.readouterr().out
 
@@ -109,14 +110,14 @@ def demo1(tmp_path_factory):
 def test_demo_writes_the_papers_outputs(demo1):
     report = json.loads((demo1 / "report.json").read_text())
     rows = {r["planner"]: r for r in report["results"]}
-    assert list(rows) == ["astar", "mha", "mha_smooth", "mha_danger"]
+    assert list(rows) == ["astar", "mha_unsmoothed", "mha_smoothed", "mha"]
     for r in rows.values():
         assert {"planner", "path_length_m", "ado_m", "min_clearance_m", "bound"} <= set(r)
     fams = {f["family"]: f for f in report["families"]}
     grinder = next(f for k, f in fams.items() if "Grinder" in k)
     assert {"family", "danger", "reason", "source"} <= set(grinder) and grinder["danger"] >= 0.8
     for name in ("plan.png", "field_before_smoothing.png", "field_after_smoothing.png", "path_astar.png",
-                 "path_mha.png", "path_mha_smooth.png", "path_mha_danger.png", "explanation.md", "path.json"):
+                 "path_mha_unsmoothed.png", "path_mha_smoothed.png", "path_mha.png", "explanation.md", "path.json"):
         assert (demo1 / name).exists(), name
     text = (demo1 / "explanation.md").read_text()
     assert "Grinder" in text and "danger" in text
@@ -126,7 +127,7 @@ def test_demo_scenario1_meets_the_papers_gains(demo1):
     """Issue target: smoothed MHA* >= 1.6x naive ADO at <= 1.05x length; danger-weighted >= 1.8x at <= 1.10x."""
     rows = {r["planner"]: r for r in json.loads((demo1 / "report.json").read_text())["results"]}
     base = rows["astar"]
-    smooth, danger = rows["mha_smooth"], rows["mha_danger"]
+    smooth, danger = rows["mha_smoothed"], rows["mha"]
     assert smooth["ado_m"] >= 1.6 * base["ado_m"] and smooth["path_length_m"] <= 1.05 * base["path_length_m"]
     assert danger["ado_m"] >= 1.8 * base["ado_m"] and danger["path_length_m"] <= 1.10 * base["path_length_m"]
     for r in rows.values():
@@ -142,7 +143,7 @@ def test_demo_scenario2_takes_the_side_door(tmp_path):
     out = tmp_path / "demo2"
     assert main(["demo", "--scenario", "2", "--out", str(out), "--quiet"]) == 0
     rows = {r["planner"]: r for r in json.loads((out / "report.json").read_text())["results"]}
-    assert set(rows) == {"astar", "mha", "mha_smooth", "mha_danger"}
+    assert set(rows) == {"astar", "mha_unsmoothed", "mha_smoothed", "mha"}
     path = np.array(json.loads((out / "path.json").read_text())["cells"])
     naive = bimnav.plan(grid, tuple(m["start"]), tuple(m["goal"]), planner="astar", robot_radius=m["robot_radius"])
 
@@ -164,11 +165,11 @@ def test_evaluate_json(capsys, shared_ifc):
     assert main(["evaluate", str(shared_ifc["3rooms"]), "--missions", "4", "--json", "--quiet"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["missions"] + doc["failures"] == 4
-    for name in ("mha_smooth", "mha_danger"):
+    assert doc["missions"] >= 3  # random missions on this small house all have a route
+    for name in ("mha_smoothed", "mha", "cost"):
         for key in ("length_ratio", "ado_ratio"):
             assert set(doc["planners"][name][key]) == {"median", "p10", "p90"}
-    if doc["missions"]:
-        assert doc["planners"]["mha_smooth"]["length_ratio"]["median"] >= 1.0
+    assert doc["planners"]["mha_smoothed"]["length_ratio"]["median"] >= 1.0
 
 
 @pytest.mark.parametrize("planner", ["astar", "cost"])

@@ -3,7 +3,7 @@ import pytest
 
 from bimnav.floorplan import clearance_map
 from bimnav.grid import Grid
-from bimnav.report.metrics import average_distance_to_obstacle, closest_approaches, path_length_cells, path_metrics
+from bimnav.metrics import average_distance_to_obstacle, closest_approaches, path_length_cells, path_metrics
 from bimnav.scene import SceneObject
 
 

@@ -8,7 +8,8 @@ from shapely.geometry import Point, Polygon
 
 import bimnav
 from bimnav.errors import InputError
-from bimnav.floorplan import floorplan, rasterize
+from bimnav.floorplan import floorplan
+from bimnav.geometry.rasterize import rasterize
 from bimnav.io.scene_json import parse_scene, scene_json_schema
 
 SCHEMA = Path(bimnav.__file__).parent / "schemas" / "scene.schema.json"

@@ -1,7 +1,7 @@
 """Floor plans of the real IFC models at robot height, checked against what the pictures show.
 
 Connectivity is tested the way a planner sees the map: the walkable mask inflated by a
-0.15 m robot radius (bimnav.floorplan.inflate), then 8-connected components (scipy.ndimage).
+0.15 m robot radius (bimnav.floorplan.configuration_space), then 8-connected components (scipy.ndimage).
 A room's component is the largest free component inside its IfcSpace footprint.
 """
 
@@ -16,9 +16,9 @@ from scipy import ndimage
 from bimnav.cli import main
 from bimnav.errors import InputError, StoreyError
 from bimnav.floorplan.build import Band, floorplan
-from bimnav.floorplan.inflate import inflate
-from bimnav.floorplan.rasterize import rasterize
-from bimnav.floorplan.section import plan_footprint
+from bimnav.floorplan import clearance_map, configuration_space
+from bimnav.geometry.rasterize import rasterize
+from bimnav.geometry.section import plan_footprint
 from bimnav.io.ifc import load_ifc
 
 ROBOT_RADIUS = 0.15
@@ -27,7 +27,7 @@ ROBOT_RADIUS = 0.15
 
 def room_components(scene, grid, radius: float = ROBOT_RADIUS) -> dict[str, int | None]:
     """Space name -> id of the free (inflated, 8-connected) component that fills most of it."""
-    free = inflate(grid.walkable, grid.resolution, radius)
+    free = configuration_space(clearance_map(grid.walkable, grid.resolution), radius, grid.walkable)
     components, _ = ndimage.label(free, structure=np.ones((3, 3), bool))
     out = {}
     for o in scene.on_storey(grid.storey):
@@ -82,7 +82,7 @@ def test_duplex_flats_are_two_separate_homes(scenes):
 def test_every_ground_floor_door_is_passable(scenes, key):
     scene = scenes(key)
     grid = floorplan(scene)
-    free = inflate(grid.walkable, grid.resolution, ROBOT_RADIUS)
+    free = configuration_space(clearance_map(grid.walkable, grid.resolution), ROBOT_RADIUS, grid.walkable)
     doors = [o for o in scene.on_storey(grid.storey) if o.role == "door"]
     assert doors and sorted(grid.metadata["open_door_ids"]) == sorted(o.id for o in doors)
     for d in doors:
@@ -227,7 +227,7 @@ def test_millimetre_model_gives_a_grid_in_metres(scenes):
 
 def test_second_floor_plan_reuses_the_cut_footprints(shared_ifc, tmp_path, monkeypatch):
     monkeypatch.setenv("BIMNAV_CACHE_DIR", str(tmp_path))
-    from bimnav.floorplan import section
+    from bimnav.geometry import section
 
     calls = []
     real = section.band_footprint

@@ -8,7 +8,7 @@ import shapely
 import trimesh
 from shapely.geometry import Point, box
 
-from bimnav.floorplan.section import band_footprint, plan_footprint
+from bimnav.geometry.section import band_footprint, plan_footprint
 from bimnav.scene import Mesh
 
 

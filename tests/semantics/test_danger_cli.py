@@ -8,7 +8,9 @@ import json
 import pytest
 
 from bimnav.cli import main
-from bimnav.cli.assess import add_assessor_options, assess_from_args
+from bimnav.cli.assess import add_assessor_options
+from bimnav.cli.common import mission_config
+from bimnav.mission import assess_families
 
 from danger_helpers import ScriptedEndpoint, closed_port_url, fam
 
@@ -107,7 +109,9 @@ def test_assessor_options_are_reusable_by_other_commands():
     p.add_argument("model")
     add_assessor_options(p)
     args = p.parse_args(["x.ifc", "--normalize", "paper", "--context", "busy site"])
-    out = assess_from_args(args, [fam("Grinder"), fam("Chair")])
+    config = mission_config(args)
+    assert config.danger.normalize == "paper" and config.danger.context == "busy site"
+    out, _ = assess_families([fam("Grinder"), fam("Chair")], config)
     assert [d.family for d in out] == ["Grinder", "Chair"]
     assert sum(d.danger for d in out) == pytest.approx(0.5) and out[0].rating == 0.9
     with pytest.raises(SystemExit):

@@ -1,18 +1,29 @@
-"""Options and steps shared by the commands: model, mission, fields, search, progress."""
+"""What the commands share: the options that build a :class:`~bimnav.mission.MissionConfig`, progress.
+
+Every option that is a setting maps to one field of the config (:data:`SETTINGS`). Options
+left out keep the value of ``--config FILE`` (YAML/TOML), else the config's default, so a
+command line only says what differs.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 import time
+from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..fields import FieldParams
-from ..pipeline import SearchParams
+from ..mission import MissionConfig
+
+DEFAULTS = MissionConfig()
+
+# argparse dest -> (config section, field); a section of None is a top-level field
+SETTINGS: dict[str, tuple[str | None, str]] = {}
 
 
-def progress_printer(quiet: bool = False):
+def progress_printer(quiet: bool = False) -> Callable[[str], None]:
     """A callable that prints timed progress lines to stderr (nothing when ``quiet``)."""
     t0 = time.perf_counter()
 
@@ -40,15 +51,37 @@ def parse_door(text: str) -> tuple[str, str]:
     return name, state.lower()
 
 
+def default_of(section: str | None, name: str) -> Any:
+    """The config default of a setting (for help texts)."""
+    return getattr(getattr(DEFAULTS, section) if section else DEFAULTS, name)
+
+
+def setting(group: Any, *flags: str, section: str | None, name: str, help: str, **kw: Any) -> None:
+    """Add an option that sets ``MissionConfig.<section>.<name>``; its help names the default."""
+    kw.setdefault("default", argparse.SUPPRESS)
+    action = group.add_argument(*flags, help=help, **kw)
+    SETTINGS[action.dest] = (section, name)
+
+
+def add_config_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--config", metavar="FILE", help="YAML or TOML file of mission settings; options given here win")
+
+
 def add_model_options(p: argparse.ArgumentParser) -> None:
+    add_config_option(p)
     g = p.add_argument_group("floor plan")
-    g.add_argument("--storey", help="storey name or elevation in metres (default: the lowest with walkable space)")
-    g.add_argument("--resolution", type=float, default=0.05, help="cell size in metres (default 0.05)")
-    g.add_argument("--robot-height", type=float, default=1.0, help="top of the robot's height band above the floor, m")
-    g.add_argument("--floor-clearance", type=float, default=0.05, help="bottom of the height band above the floor, m")
-    g.add_argument("--door", action="append", type=parse_door, default=[], metavar="NAME=open|closed",
-                   help="door state by GlobalId, name or family ('*' for all); repeatable")
-    g.add_argument("--no-cache", action="store_true", help="do not use the on-disk geometry cache")
+    setting(g, "--storey", section="floor", name="storey",
+            help="storey name or elevation in metres (default: the lowest with walkable space)")
+    setting(g, "--resolution", type=float, section="floor", name="resolution_m",
+            help=f"cell size in metres (default {DEFAULTS.floor.resolution_m})")
+    setting(g, "--robot-height", type=float, section="robot", name="height_m",
+            help=f"top of the robot's height band above the floor, m (default {DEFAULTS.robot.height_m})")
+    setting(g, "--floor-clearance", type=float, section="robot", name="floor_clearance_m",
+            help=f"bottom of the height band above the floor, m (default {DEFAULTS.robot.floor_clearance_m})")
+    setting(g, "--door", action="append", type=parse_door, metavar="NAME=open|closed", section="floor",
+            name="doors", help="door state by GlobalId, name or family ('*' for all); repeatable")
+    setting(g, "--no-cache", action="store_const", const=False, dest="cache", section="floor", name="cache",
+            help="do not read or write the on-disk geometry caches")
     g.add_argument("--quiet", "-q", action="store_true", help="no progress lines on stderr")
 
 
@@ -56,83 +89,90 @@ def add_mission_options(p: argparse.ArgumentParser, required: bool = True) -> No
     g = p.add_argument_group("mission")
     g.add_argument("--start", type=parse_xy, required=required, metavar="X,Y", help="start, world metres")
     g.add_argument("--goal", type=parse_xy, required=required, metavar="X,Y", help="goal, world metres")
-    g.add_argument("--robot-radius", type=float, default=0.2, help="robot radius in metres (default 0.2)")
+    add_robot_option(g)
+
+
+def add_robot_option(g: Any) -> None:
+    setting(g, "--robot-radius", type=float, section="robot", name="radius_m",
+            help=f"robot radius in metres (default {DEFAULTS.robot.radius_m})")
+
+
+def add_output_options(p: argparse.ArgumentParser, *, exports: bool = False) -> None:
+    g = p.add_argument_group("outputs")
+    setting(g, "--reproducible", action="store_const", const=True, section="outputs", name="reproducible",
+            help="write timings as 0 so repeated runs are byte-identical")
+    setting(g, "--no-figures", action="store_const", const=False, dest="figures", section="outputs", name="figures",
+            help="write no pictures (faster; for services and batches)")
+    if exports:
+        setting(g, "--export", choices=["nav2"], action="append", section="outputs", name="exports",
+                help="also write Nav2-ready files")
 
 
 def add_planner_options(p: argparse.ArgumentParser) -> None:
-    f = FieldParams()
-    s = SearchParams()
+    f, s = DEFAULTS.fields, DEFAULTS.search
     g = p.add_argument_group("potential field")
-    g.add_argument("--k-rep", type=float, default=f.k_rep, help=f"repulsive strength (default {f.k_rep})")
-    g.add_argument("--decay", type=float, default=f.decay_m, help=f"repulsive decay length lambda, m (default {f.decay_m})")
-    g.add_argument("--k-att", type=float, default=f.k_att, help=f"attractive coefficient (default {f.k_att})")
-    g.add_argument("--smoothing", type=float, default=f.smoothing_sigma_m,
-                   help=f"Gaussian smoothing sigma in metres, 0 = off (default {f.smoothing_sigma_m})")
-    g.add_argument("--default-danger", type=float, default=f.default_danger,
-                   help=f"coefficient of objects without an assessed danger (default {f.default_danger})")
-    g.add_argument("--field-sign", choices=["standard", "paper"], default="standard",
-                   help="standard: U_att + sum U_rep; paper: the paper's literal sum U_rep - U_att")
-    g.add_argument("--attraction", choices=["geodesic", "euclidean"], default=f.attraction,
-                   help="D_goal of the attraction: walking distance round walls (default) or the paper's straight line")
-    g.add_argument("--detour-weight", type=float, default=f.detour_weight,
-                   help=f"walking distance: a metre counts 1 + this x U_rep, so the pull leads round danger "
-                        f"(default {f.detour_weight}; 0 = plain walking distance)")
+    setting(g, "--k-rep", type=float, section="fields", name="k_rep", help=f"repulsive strength (default {f.k_rep})")
+    setting(g, "--decay", type=float, section="fields", name="decay_m",
+            help=f"repulsive decay length lambda, m (default {f.decay_m})")
+    setting(g, "--k-att", type=float, section="fields", name="k_att", help=f"attractive coefficient (default {f.k_att})")
+    setting(g, "--smoothing", type=float, section="fields", name="smoothing_sigma_m",
+            help=f"Gaussian smoothing sigma in metres, 0 = off (default {f.smoothing_sigma_m})")
+    setting(g, "--default-danger", type=float, section="fields", name="default_danger",
+            help=f"coefficient of objects without an assessed danger (default {f.default_danger})")
+    setting(g, "--field-sign", choices=["standard", "paper"], section="fields", name="sign",
+            help="standard: U_att + sum U_rep (default); paper: the paper's literal sum U_rep - U_att")
+    setting(g, "--attraction", choices=["geodesic", "euclidean"], section="fields", name="attraction",
+            help="D_goal of the attraction: walking distance round walls (default) or the paper's straight line")
+    setting(g, "--detour-weight", type=float, section="fields", name="detour_weight",
+            help=f"walking distance: a metre counts 1 + this x U_rep, so the pull leads round danger "
+                 f"(default {f.detour_weight}; 0 = plain walking distance)")
     g = p.add_argument_group("search")
-    g.add_argument("--w1", type=float, default=s.w1, help=f"MHA* heuristic inflation (default {s.w1})")
-    g.add_argument("--w2", type=float, default=s.w2, help=f"MHA* inadmissible/anchor factor (default {s.w2})")
-    g.add_argument("--variant", choices=["shared", "independent"], default=s.variant, help="MHA* variant")
-    g.add_argument("--heuristic", choices=["euclidean", "octile", "geodesic"], default=s.heuristic,
-                   help=f"A* and cost-aware A* heuristic (default {s.heuristic}, the paper's; geodesic: walking "
-                        "distance, same paths, faster on large floors of rooms)")
-    g.add_argument("--anchor", choices=["euclidean", "geodesic"], default=s.anchor,
-                   help=f"MHA* anchor heuristic: straight line or walking distance (default {s.anchor})")
-    g.add_argument("--apf-weight", type=float, default=s.apf_weight, help="weight of U_rep in the MHA* mix heuristic")
-    g.add_argument("--alpha", type=float, default=s.alpha, help="cost-aware A*: length x (1 + alpha x U_rep)")
-    g.add_argument("--corner-cutting", action="store_true", help="allow diagonal steps past obstacle corners")
-    g.add_argument("--max-expansions", type=int, default=None, help="stop after this many expansions")
-    g.add_argument("--time-budget", type=float, default=None, help="stop after this many seconds of search")
+    setting(g, "--w1", type=float, section="search", name="w1", help=f"MHA* heuristic inflation (default {s.w1})")
+    setting(g, "--w2", type=float, section="search", name="w2", help=f"MHA* inadmissible/anchor factor (default {s.w2})")
+    setting(g, "--variant", choices=["shared", "independent"], section="search", name="variant",
+            help=f"MHA* variant (default {s.variant})")
+    setting(g, "--heuristic", choices=["euclidean", "octile", "geodesic"], section="search", name="heuristic",
+            help=f"A* and cost-aware A* heuristic (default {s.heuristic}, the paper's; geodesic: walking "
+                 "distance, same paths, faster on large floors of rooms)")
+    setting(g, "--anchor", choices=["euclidean", "geodesic"], section="search", name="anchor",
+            help=f"MHA* anchor heuristic: straight line or walking distance (default {s.anchor})")
+    setting(g, "--apf-weight", type=float, section="search", name="apf_weight",
+            help=f"weight of U_rep in the MHA* mix heuristic (default {s.apf_weight})")
+    setting(g, "--alpha", type=float, section="search", name="alpha",
+            help=f"cost-aware A*: length x (1 + alpha x U_rep) (default {s.alpha})")
+    setting(g, "--corner-cutting", action="store_const", const=True, section="search", name="allow_corner_cutting",
+            help="allow diagonal steps past obstacle corners")
+    setting(g, "--max-expansions", type=int, section="search", name="max_expansions",
+            help="stop after this many expansions")
+    setting(g, "--time-budget", type=float, section="search", name="time_budget_s",
+            help="stop after this many seconds of search")
 
 
-def _valid(model, values: dict[str, Any], what: str):
-    from pydantic import ValidationError
-
+def read_context_file(path: str) -> str | None:
     try:
-        return model(**values)
-    except ValidationError as exc:
-        err = exc.errors()[0]
-        raise InputError(f"invalid {what} option {err['loc'][0]}: {err['msg']}") from None
+        return Path(path).read_text(encoding="utf-8").strip() or None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read the context file {path}: {getattr(exc, 'strerror', None) or exc}") from None
 
 
-def field_params(args: argparse.Namespace) -> FieldParams:
-    return _valid(FieldParams, dict(k_rep=args.k_rep, decay_m=args.decay, k_att=args.k_att,
-                                    smoothing_sigma_m=args.smoothing, default_danger=args.default_danger,
-                                    sign=args.field_sign, attraction=args.attraction,
-                                    detour_weight=args.detour_weight), "field")
+def mission_config(args: argparse.Namespace, **top: Any) -> MissionConfig:
+    """The :class:`MissionConfig` of a command line: ``--config`` (if any), then each option given.
 
-
-def search_params(args: argparse.Namespace) -> SearchParams:
-    return _valid(SearchParams, dict(w1=args.w1, w2=args.w2, variant=args.variant, anchor=args.anchor,
-                                     heuristic=args.heuristic, apf_weight=args.apf_weight,
-                                     alpha=args.alpha, allow_corner_cutting=args.corner_cutting,
-                                     max_expansions=args.max_expansions, time_budget_s=args.time_budget), "search")
-
-
-def load_floorplan(args: argparse.Namespace, say):
-    """Load the model named by ``args.model`` and rasterise its storey; returns (scene, grid)."""
-    from ..floorplan import Band, floorplan
-    from ..io import load
-
-    say(f"loading {args.model}")
-    options: dict[str, Any] = {}
-    if str(args.model).lower().endswith(".ifc"):
-        options = {"progress": not args.quiet, "cache": not args.no_cache}
-    scene = load(args.model, **options)
-    if not (0 <= args.floor_clearance < args.robot_height <= 20):
-        raise InputError("the height band needs 0 <= --floor-clearance < --robot-height <= 20 m")
-    say("building the floor plan")
-    grid = floorplan(scene, storey=args.storey, resolution=args.resolution,
-                     band=Band(height=args.robot_height, clearance=args.floor_clearance),
-                     door_states=dict(args.door) or None, progress=say)
-    if grid.storey:
-        say(f"storey {grid.storey!r}: {grid.shape[0]} x {grid.shape[1]} cells at {grid.resolution} m")
-    return scene, grid
+    ``top`` sets top-level fields the command decides (``planners``, ``baseline``).
+    """
+    base = MissionConfig.from_file(args.config) if getattr(args, "config", None) else MissionConfig()
+    sections: dict[str, dict[str, Any]] = {}
+    values: dict[str, Any] = dict(top)
+    for dest, (section, name) in SETTINGS.items():
+        if not hasattr(args, dest):
+            continue
+        value = getattr(args, dest)
+        if name == "context_file":
+            section, name, value = "danger", "context", read_context_file(value)
+        if name in ("doors", "exports"):
+            value = tuple(value)
+        if section is None:
+            values[name] = value
+        else:
+            sections.setdefault(section, {})[name] = value
+    return base.with_(**sections, **values)

@@ -5,13 +5,16 @@ from __future__ import annotations
 import argparse
 import json
 
-from ..compare import VARIANTS, ratios, results_table, run_variants
+from ..errors import InputError
+from ..mission import BASELINE, COMPARE_PLANNERS, PLANNERS, plan_floor
+from ..mission.compare import ratios, results_table
+from ..mission.run import MissionResult
 from ..report.write import write_outputs
-from .common import (add_mission_options, add_model_options, add_planner_options, field_params, load_floorplan,
-                     progress_printer, search_params)
-from .mission import assess_floor, print_families
+from .common import (add_mission_options, add_model_options, add_output_options, add_planner_options,
+                     mission_config, progress_printer)
+from .mission import prepare, print_families
 
-DEFAULT_SET = "astar,mha,mha_smooth,mha_danger,cost"
+DEFAULT_SET = ",".join(COMPARE_PLANNERS)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -21,48 +24,41 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description="Plan the same mission with several planners and compare length, ADO and clearance.")
     p.add_argument("model", help="model file: .ifc, .json scene, ROS map .yaml, .gltf/.glb/.obj")
     p.add_argument("--planners", default=DEFAULT_SET,
-                   help=f"comma-separated variants from {', '.join(VARIANTS)} (default {DEFAULT_SET})")
+                   help=f"comma-separated planners from {', '.join(PLANNERS)} (default {DEFAULT_SET}); "
+                        f"{BASELINE} is always run first, as the baseline")
     p.add_argument("--out", default=None, help="also write report.json, path.json (last planner), plan.png here")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
-    p.add_argument("--reproducible", action="store_true", help="write timings as 0 so repeated runs are byte-identical")
     add_mission_options(p)
     add_model_options(p)
+    add_output_options(p)
     add_planner_options(p)
     add_assessor_options(p)
     p.set_defaults(func=run)
 
 
-def parse_variants(text: str):
-    from ..errors import InputError
-
-    names = [n.strip() for n in text.split(",") if n.strip()]
-    unknown = [n for n in names if n not in VARIANTS]
+def parse_planners(text: str) -> tuple[str, ...]:
+    """``"mha,cost"`` -> ``("mha", "cost")``, each checked against the planner table."""
+    names = tuple(dict.fromkeys(n.strip() for n in text.split(",") if n.strip()))
+    unknown = [n for n in names if n not in PLANNERS]
     if unknown or not names:
-        raise InputError(f"unknown planner(s) {', '.join(unknown) or '(none)'}", f"choose from {', '.join(VARIANTS)}")
-    if "astar" not in names:
-        names.insert(0, "astar")  # the baseline every ratio refers to
-    return [VARIANTS[n] for n in names]
+        raise InputError(f"unknown planner(s) {', '.join(unknown) or '(none)'}", f"choose from {', '.join(PLANNERS)}")
+    return names
 
 
 def run(args: argparse.Namespace) -> int:
     say = progress_printer(args.quiet)
-    fp, sp = field_params(args), search_params(args)
-    variants = parse_variants(args.planners)
-    scene, grid = load_floorplan(args, say)
-    dangers, families = assess_floor(args, scene, grid, say)
-    plans = run_variants(grid, args.start, args.goal, variants, dangers=dangers, robot_radius=args.robot_radius,
-                         field_params=fp, search_params=sp, progress=say)
-    baseline = plans[0]
+    config = mission_config(args, planners=parse_planners(args.planners))
+    floor = prepare(args, config, say)
+    result = MissionResult(config=config, floor=floor, start=args.start, goal=args.goal,
+                           plans=plan_floor(floor, args.start, args.goal, config, say))
+    plans = result.plans
     if args.out:
-        mission = {"model": str(args.model), "start": list(args.start), "goal": list(args.goal),
-                   "robot_radius_m": args.robot_radius}
-        write_outputs(args.out, grid, plans, plans[-1], families, mission, reproducible=args.reproducible,
-                      field_figures=True)
+        write_outputs(args.out, result, field_figures=True)
     if args.json:
-        rows = [{**p.summary(), **ratios(p, baseline)} for p in plans]
-        print(json.dumps({"results": rows, "families": families}, indent=2, allow_nan=False))
+        rows = [{**p.summary(), **ratios(p, plans[0])} for p in plans]
+        print(json.dumps({"results": rows, "families": floor.danger_rows}, indent=2, allow_nan=False))
         return 0
-    print_families(families)
+    print_families(floor.danger_rows)
     print()
     print(results_table(plans))
     return 0

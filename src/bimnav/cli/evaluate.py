@@ -6,14 +6,16 @@ import argparse
 import json
 from pathlib import Path
 
-from ..compare import VARIANTS
-from ..evaluate import evaluate, evaluation_table
-from ..report.files import ensure_dir, write_json, write_text
-from .common import add_model_options, add_planner_options, field_params, load_floorplan, progress_printer, search_params
-from .compare import parse_variants
-from .mission import assess_floor
+from .._files import ensure_dir, write_json, write_text
+from ..errors import InputError
+from ..mission import PLANNERS
+from ..mission.evaluate import DEFAULT_EVALUATED, evaluate, evaluation_table
+from .common import (add_model_options, add_planner_options, add_robot_option, mission_config,
+                     progress_printer)
+from .compare import parse_planners
+from .mission import prepare
 
-DEFAULT_SAFE = "mha_smooth,mha_danger"
+DEFAULT_SAFE = ",".join(DEFAULT_EVALUATED)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -27,8 +29,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--missions", type=int, default=20, help="number of random missions (default 20)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--planners", default=DEFAULT_SAFE,
-                   help=f"safe planners from {', '.join(v for v in VARIANTS if v != 'astar')} (default {DEFAULT_SAFE})")
-    p.add_argument("--robot-radius", type=float, default=0.2, help="robot radius in metres (default 0.2)")
+                   help=f"safe planners from {', '.join(k for k in PLANNERS if k != 'astar')} (default {DEFAULT_SAFE})")
+    add_robot_option(p)
     p.add_argument("--out", default=None, help="write evaluation.json, evaluation.txt and evaluation.png here")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     add_model_options(p)
@@ -38,20 +40,16 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..errors import InputError
-
     if not 1 <= args.missions <= 10000:
         raise InputError("--missions must be between 1 and 10000")
     say = progress_printer(args.quiet)
-    variants = [v for v in parse_variants(args.planners) if v.name != "astar"]
-    fp, sp = field_params(args), search_params(args)
-    scene, grid = load_floorplan(args, say)
-    dangers, _ = assess_floor(args, scene, grid, say)
-    spaces = [o for o in scene.on_storey(grid.storey) if o.role == "space"]
-    ev = evaluate(grid, spaces, missions=args.missions, seed=args.seed, variants=variants, dangers=dangers,
-                  robot_radius=args.robot_radius, field_params=fp, search_params=sp, progress=say)
+    config = mission_config(args, planners=parse_planners(args.planners))
+    floor = prepare(args, config, say)
+    grid = floor.grid
+    ev = evaluate(floor, missions=args.missions, seed=args.seed, progress=say)
     doc = ev.as_dict()
-    doc.update({"model": str(args.model), "storey": grid.storey, "seed": args.seed, "robot_radius_m": args.robot_radius})
+    doc.update({"model": str(args.model), "storey": grid.storey, "seed": args.seed,
+                "robot_radius_m": config.robot.radius_m})
     table = evaluation_table(ev)
     if args.out:
         out = ensure_dir(args.out)

@@ -10,7 +10,8 @@ import numpy as np
 
 from ..grid import Grid
 from ..scene import Scene
-from .common import add_model_options, load_floorplan, progress_printer
+from ..mission import cut_floor, load_model
+from .common import add_model_options, mission_config, progress_printer
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -41,7 +42,7 @@ def object_table(scene: Scene, grid: Grid) -> list[dict[str, Any]]:
 def write_floorplan(out: str | Path, scene: Scene, grid: Grid, title: str) -> dict[str, Path]:
     """Write floorplan.png, floorplan.npz and objects.json atomically into ``out``."""
     from ..report.figures import floorplan_figure, save
-    from ..report.files import atomic_path, ensure_dir, write_json
+    from .._files import atomic_path, ensure_dir, write_json
 
     folder = ensure_dir(out)
     npz = folder / "floorplan.npz"
@@ -57,9 +58,11 @@ def write_floorplan(out: str | Path, scene: Scene, grid: Grid, title: str) -> di
 
 def run(args: argparse.Namespace) -> int:
     say = progress_printer(args.quiet)
-    scene, grid = load_floorplan(args, say)
+    config = mission_config(args)
+    scene = load_model(args.model, config, None if args.quiet else say)
+    grid = cut_floor(scene, config, say)
     where = f"storey {grid.storey!r}" if grid.storey else "the whole model"
-    if grid.storey and args.storey is None:
+    if grid.storey and config.floor.storey is None:
         where += " (the lowest storey with walkable space; choose another with --storey)"
     lo, hi = grid.metadata.get("band", (float("nan"), float("nan")))
     title = (f"{Path(args.model).name} · {grid.storey or 'all'} · {grid.resolution:g} m cells · "

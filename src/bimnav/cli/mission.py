@@ -1,30 +1,20 @@
-"""What ``plan``, ``compare`` and ``demo`` share: the danger table and the run's outputs."""
+"""What ``plan``, ``compare``, ``demo``, ``evaluate`` and ``export`` share: the prepared floor, the danger table."""
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from typing import Any
 
-import numpy as np
-
-from ..grid import Grid
-from ..scene import Scene
+from ..mission import Floor, MissionConfig, prepare_floor
+from .assess import print_warnings
 
 
-def floor_families(scene: Scene, grid: Grid):
-    """Families of the objects that appear on the floor plan (what the robot can meet)."""
-    present = np.unique(grid.labels[grid.labels >= 0]).tolist()
-    return scene.families([grid.objects[i] for i in present])
-
-
-def assess_floor(args: argparse.Namespace, scene: Scene, grid: Grid, say) -> tuple[dict[str, float], list[dict[str, Any]]]:
-    """Run the chosen assessor on the floor's families: ({family: danger}, danger table rows)."""
-    from .assess import assess_from_args
-
-    families = floor_families(scene, grid)
-    say(f"assessing {len(families)} families with the {args.assessor} assessor")
-    dangers = assess_from_args(args, families)
-    return {d.family: d.danger for d in dangers}, [d.as_dict() for d in dangers]
+def prepare(args: argparse.Namespace, config: MissionConfig, say: Callable[[str], None]) -> Floor:
+    """Load the model, cut its floor, assess its families; assessor warnings go to stderr."""
+    floor = prepare_floor(args.model, config, None if getattr(args, "quiet", False) else say)
+    print_warnings(floor.warnings)
+    return floor
 
 
 def print_families(rows: list[dict[str, Any]]) -> None:

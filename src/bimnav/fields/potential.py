@@ -7,7 +7,9 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
+
+from .._settings import Settings
 
 from ..search.geodesic import MAX_DENSITY
 from .attractive import Attraction, goal_distance, walking_distance
@@ -15,7 +17,7 @@ from .repulsive import repulsive_field
 from .smoothing import smooth
 
 
-class FieldParams(BaseModel):
+class FieldParams(Settings):
     """Potential-field settings (metres throughout).
 
     ``sign="standard"`` builds ``U = U_att + sum U_rep``: low near the goal and away from
@@ -32,8 +34,6 @@ class FieldParams(BaseModel):
     when a detour is cheap, as a cost-aware planner would. ``attraction="euclidean"`` is the
     paper's field.
     """
-
-    model_config = ConfigDict(extra="forbid")
 
     k_rep: float = Field(1.0, gt=0, le=1e6, description="repulsive strength (metres of detour per unit danger at contact)")
     decay_m: float = Field(0.3, gt=0, le=100, description="decay length lambda of exp(-D/lambda), metres")
@@ -74,8 +74,21 @@ class PotentialFields:
         return att + self.repulsive_smoothed if self.params.sign == "standard" else self.repulsive_smoothed - att
 
 
+def repulsive_potential(labels: np.ndarray, coefficients: Mapping[int, float], resolution: float,
+                        params: FieldParams) -> tuple[np.ndarray, np.ndarray]:
+    """The summed per-object repulsive potential before and after ``params``' smoothing.
+
+    The one place that turns labels and coefficients into ``sum k_rep c_i exp(-D_i/lambda)``:
+    the planners and the Nav2 danger mask both read it.
+    """
+    rep = repulsive_field(labels, coefficients, resolution, k_rep=params.k_rep, decay=params.decay_m,
+                          epsilon=params.epsilon)
+    rep_s = smooth(rep, params.smoothing_sigma_m, resolution) if params.smoothing_sigma_m > 0 else rep
+    return rep, rep_s
+
+
 def build_fields(labels: np.ndarray, goal: tuple[int, int], coefficients: Mapping[int, float],
-                 resolution: float, params: FieldParams = FieldParams(), *,
+                 resolution: float, params: FieldParams | None = None, *,
                  walkable: np.ndarray | None = None, allow_corner_cutting: bool = False) -> PotentialFields:
     """Repulsive, smoothed and attractive fields for a goal cell.
 
@@ -95,9 +108,8 @@ def build_fields(labels: np.ndarray, goal: tuple[int, int], coefficients: Mappin
     allow_corner_cutting
         Whether that walk may cut corners, as the search does.
     """
-    rep = repulsive_field(labels, coefficients, resolution, k_rep=params.k_rep, decay=params.decay_m,
-                          epsilon=params.epsilon)
-    rep_s = smooth(rep, params.smoothing_sigma_m, resolution) if params.smoothing_sigma_m > 0 else rep
+    params = params if params is not None else FieldParams()
+    rep, rep_s = repulsive_potential(labels, coefficients, resolution, params)
     if params.attraction == "geodesic":
         free = labels < 0 if walkable is None else walkable
         cost = None

@@ -23,7 +23,7 @@ import shapely
 from ..errors import InputError, StoreyError
 from ..grid import NO_OBJECT, Grid
 from ..scene import Scene, SceneObject
-from .rasterize import MAX_CELLS, grid_frame, rasterize
+from ..geometry.rasterize import MAX_CELLS, grid_frame, rasterize
 from .storey import floor_height, select_storey
 
 BLOCKING_ROLES = ("obstacle", "stair", "window")
@@ -95,7 +95,7 @@ def _mesh_z_range(obj: SceneObject) -> tuple[float, float] | None:
 def _band_footprint(obj: SceneObject, z_lo: float, z_hi: float):
     """The part of an object's plan that lies inside the height band (None if none)."""
     if obj.mesh is not None:
-        from .section import band_footprint
+        from ..geometry.section import band_footprint
 
         return band_footprint(obj.mesh, z_lo, z_hi)
     if obj.footprint is None:
@@ -107,7 +107,7 @@ def _band_footprint(obj: SceneObject, z_lo: float, z_hi: float):
 
 def _band_footprints(objects: list[SceneObject], z_lo: float, z_hi: float, use_cache: bool = True) -> list:
     """:func:`_band_footprint` of each object; mesh cuts go through the on-disk footprint cache."""
-    from .section import ALGORITHM_ID, band_footprint
+    from ..geometry.section import ALGORITHM_ID, band_footprint
 
     out: list = [None] * len(objects)
     with_mesh = [i for i, o in enumerate(objects) if o.mesh is not None and _overlaps(o.mesh.z_range, z_lo, z_hi)]
@@ -115,7 +115,7 @@ def _band_footprints(objects: list[SceneObject], z_lo: float, z_hi: float, use_c
         cut = lambda mesh: band_footprint(mesh, z_lo, z_hi)  # noqa: E731
         meshes = [objects[i].mesh for i in with_mesh]
         if use_cache:
-            from ..io.footprint_cache import cached_footprints
+            from ..geometry.footprint_cache import cached_footprints
 
             geoms = cached_footprints(meshes, f"band {z_lo:.6f} {z_hi:.6f} {ALGORITHM_ID}", cut)
         else:
@@ -137,7 +137,7 @@ def plan_area(obj: SceneObject):
     if obj.footprint is not None:
         return obj.footprint
     if obj.mesh is not None:
-        from .section import plan_footprint
+        from ..geometry.section import plan_footprint
 
         return plan_footprint(obj.mesh)
     return None

@@ -325,7 +325,7 @@ def _passage_through_host(opening, opening_mesh: Mesh, meshes: dict[int, Mesh]):
     Opening bodies are often deeper than the wall (1 m boxes in some exporters); only the
     part inside the wall's plan is the passage.
     """
-    from ..floorplan.section import plan_footprint
+    from ..geometry.section import plan_footprint
 
     hole = plan_footprint(opening_mesh)
     hosts = [rel.RelatingBuildingElement for rel in getattr(opening, "VoidsElements", None) or ()]

@@ -20,7 +20,7 @@ from PIL import Image, UnidentifiedImageError
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..errors import InputError, ResourceLimitError, StoreyError, UnsupportedFormatError
-from ..floorplan.rasterize import MAX_CELLS
+from ..geometry.rasterize import MAX_CELLS
 from ..grid import NO_OBJECT, Grid
 from ..scene import Scene, SceneObject
 

@@ -5,13 +5,13 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-LABELS = {
-    "astar": "naive A*",
-    "mha": "MHA* without smoothing",
-    "mha_smooth": "MHA* with smoothing",
-    "mha_danger": "danger-weighted MHA*",
-    "cost": "cost-aware A*",
-}
+from ..mission import planner_label
+
+
+def in_sentence(key: str) -> str:
+    """A planner's label as it reads inside a sentence ("naive A*", but "MHA* with smoothing")."""
+    label = planner_label(key)
+    return label[0].lower() + label[1:] if len(label) > 1 and label[1].islower() else label
 
 
 def _by_family(closest: Sequence[Mapping[str, Any]]) -> dict[str, Mapping[str, Any]]:
@@ -30,13 +30,13 @@ def explain(chosen: Mapping[str, Any], baseline: Mapping[str, Any] | None, famil
     Parameters
     ----------
     chosen, baseline
-        Plan summaries (:meth:`bimnav.pipeline.Plan.summary`); ``baseline`` is naive A*.
+        Plan summaries (:meth:`bimnav.mission.Plan.summary`); ``baseline`` is naive A*.
     families
         The danger table (dicts with ``family``, ``danger``, ``reason``, ``source``).
     mission
         ``start``, ``goal`` (world metres), ``robot_radius_m`` and optionally ``storey``, ``model``.
     """
-    name = LABELS.get(chosen["planner"], chosen["planner"])
+    name = in_sentence(chosen["planner"])
     reasons = {f["family"]: f for f in families}
     start, goal = mission["start"], mission["goal"]
     where = f" on storey {mission['storey']!r}" if mission.get("storey") else ""

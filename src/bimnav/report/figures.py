@@ -14,7 +14,7 @@ from matplotlib.colors import ListedColormap  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 from ..grid import Grid  # noqa: E402
-from .files import atomic_path  # noqa: E402
+from .._files import atomic_path  # noqa: E402
 
 PATH_COLOURS = ("#1f77b4", "#2ca02c", "#9467bd", "#d62728", "#ff7f0e", "#17becf")
 DANGER_CMAP = plt.get_cmap("YlOrRd")

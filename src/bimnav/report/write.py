@@ -2,22 +2,23 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 from ..grid import Grid
+from ..mission import MissionResult, Plan
 from .explain import explain
 from .figures import field_figure, plan_figure, save
-from .files import ensure_dir, write_json, write_text
+from .._files import ensure_dir, write_json, write_text
 
 TIME_KEYS = ("time_s", "search_time_s")
 
 
-def _summary(plan, reproducible: bool) -> dict[str, Any]:
+def _summary(plan: Plan, reproducible: bool) -> dict[str, Any]:
     s = plan.summary()
     if reproducible:
         for k in TIME_KEYS:
@@ -26,10 +27,11 @@ def _summary(plan, reproducible: bool) -> dict[str, Any]:
     return s
 
 
-def build_report(grid: Grid, plans: Sequence[Any], chosen: Any, families: Sequence[Mapping[str, Any]],
-                 mission: Mapping[str, Any], reproducible: bool = False) -> dict[str, Any]:
+def build_report(result: MissionResult) -> dict[str, Any]:
     """The ``report.json`` document: the chosen plan's numbers at top level, every plan in ``results``."""
-    results = [_summary(p, reproducible) for p in plans]
+    grid, plans, chosen = result.grid, result.plans, result.chosen
+    mission = result.mission_info()
+    results = [_summary(p, result.config.outputs.reproducible) for p in plans]
     top = next(r for r, p in zip(results, plans) if p is chosen)
     report: dict[str, Any] = {
         "bimnav_version": __version__,
@@ -42,11 +44,11 @@ def build_report(grid: Grid, plans: Sequence[Any], chosen: Any, families: Sequen
                 "cells", "closest_approach", "params"):
         report[key] = top.get(key)
     report["results"] = results
-    report["families"] = [dict(f) for f in families]
+    report["families"] = result.floor.danger_rows
     return report
 
 
-def path_document(grid: Grid, plan) -> dict[str, Any]:
+def path_document(grid: Grid, plan: Plan) -> dict[str, Any]:
     """``path.json``: waypoints in world metres (map frame) and the cells they come from."""
     return {
         "frame_id": "map",
@@ -67,39 +69,55 @@ def _walk_contours(fields: Any) -> dict[str, Any]:
     return {"goal_distance": fields.goal_distance, "reached": fields.reached}
 
 
-def write_outputs(out_dir: str | Path, grid: Grid, plans: Sequence[Any], chosen: Any,
-                  families: Sequence[Mapping[str, Any]], mission: Mapping[str, Any], *,
-                  reproducible: bool = False, field_figures: bool = False) -> dict[str, Path]:
-    """Write the run's files into ``out_dir`` (atomically, one by one) and return their paths."""
+def write_outputs(out_dir: str | Path, result: MissionResult, *, field_figures: bool = False) -> dict[str, Path]:
+    """Write a mission's files into ``out_dir`` and return their paths by kind.
+
+    Exports (``config.outputs.exports``) come first and the report last, so a run that fails
+    half-way leaves no complete-looking report behind.
+    """
+    grid, plans, chosen = result.grid, result.plans, result.chosen
+    outputs = result.config.outputs
+    families = result.floor.danger_rows
     out = ensure_dir(out_dir)
     files: dict[str, Path] = {}
-    report = build_report(grid, plans, chosen, families, mission, reproducible)
-    baseline = next((r for r in report["results"] if r["planner"] == "astar"), None)
-    files["report"] = write_json(out / "report.json", report)
-    files["path"] = write_json(out / "path.json", path_document(grid, chosen))
+    if "nav2" in outputs.exports:
+        from ..export.mission import export_mission
+
+        files.update(export_mission(out, grid, chosen, families, result.floor.danger_of, result.config.fields))
+    report = build_report(result)
+    mission = result.mission_info()
+    baseline = next((r for r in report["results"] if r["planner"] == result.config.baseline), None)
     fields = chosen.fields or next((p.fields for p in plans if p.fields is not None), None)
-    coefficients = chosen.coefficients
-    field = fields.repulsive_smoothed if fields is not None else None
-    title = f"{mission.get('model', '')} {('— ' + grid.storey) if grid.storey else ''}".strip()
-    fig = plan_figure(grid, [(p.params.get("label", p.planner), p.waypoints) for p in plans], coefficients,
-                      field=field, title=title, **_walk_contours(fields))
-    files["plan"] = save(fig, out / "plan.png")
+    if outputs.figures:
+        field = fields.repulsive_smoothed if fields is not None else None
+        title = f"{mission.get('model', '')} {('— ' + grid.storey) if grid.storey else ''}".strip()
+        fig = plan_figure(grid, [(p.label, p.waypoints) for p in plans], chosen.coefficients,
+                          field=field, title=title, **_walk_contours(fields))
+        files["plan"] = save(fig, out / "plan.png")
     files["explanation"] = write_text(out / "explanation.md",
                                       explain(next(r for r in report["results"] if r["planner"] == chosen.planner),
                                               baseline, families, {**mission, "storey": grid.storey}))
-    if field_figures and fields is not None:
-        raw = next((p.fields for p in plans if p.fields is not None and p.fields.params.smoothing_sigma_m == 0), None)
-        smooth = next((p.fields for p in plans if p.fields is not None and p.fields.params.smoothing_sigma_m > 0), None)
-        vmax = float(max(f.repulsive.max() for f in (raw, smooth) if f is not None)) or 1.0
-        if raw is not None:
-            files["field_raw"] = save(field_figure(grid, raw.repulsive, "repulsive potential before smoothing", vmax),
-                                      out / "field_before_smoothing.png")
-        if smooth is not None:
-            files["field_smooth"] = save(field_figure(grid, smooth.repulsive_smoothed,
-                                                      f"after Gaussian smoothing (sigma {smooth.params.smoothing_sigma_m} m)", vmax),
-                                         out / "field_after_smoothing.png")
-        for p in plans:
-            f = plan_figure(grid, [(p.params.get("label", p.planner), p.waypoints)], p.coefficients,
-                            title=p.params.get("label", p.planner))
-            files[f"path_{p.planner}"] = save(f, out / f"path_{p.planner}.png")
+    if outputs.figures and field_figures and fields is not None:
+        files.update(_field_figures(out, grid, plans))
+    files["path"] = write_json(out / "path.json", path_document(grid, chosen))
+    files["report"] = write_json(out / "report.json", report)
+    return files
+
+
+def _field_figures(out: Path, grid: Grid, plans: Sequence[Plan]) -> dict[str, Path]:
+    files: dict[str, Path] = {}
+    raw = next((p.fields for p in plans if p.fields is not None and p.fields.params.smoothing_sigma_m == 0), None)
+    smooth = next((p.fields for p in plans if p.fields is not None and p.fields.params.smoothing_sigma_m > 0), None)
+    vmax = float(max(f.repulsive.max() for f in (raw, smooth) if f is not None)) or 1.0
+    if raw is not None:
+        files["field_raw"] = save(field_figure(grid, raw.repulsive, "repulsive potential before smoothing", vmax),
+                                  out / "field_before_smoothing.png")
+    if smooth is not None:
+        files["field_smooth"] = save(field_figure(grid, smooth.repulsive_smoothed,
+                                                  f"after Gaussian smoothing (sigma {smooth.params.smoothing_sigma_m} m)",
+                                                  vmax),
+                                     out / "field_after_smoothing.png")
+    for p in plans:
+        f = plan_figure(grid, [(p.label, p.waypoints)], p.coefficients, title=p.label)
+        files[f"path_{p.planner}"] = save(f, out / f"path_{p.planner}.png")
     return files

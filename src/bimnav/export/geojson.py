@@ -17,7 +17,7 @@ import shapely
 from shapely.geometry import mapping
 
 from ..grid import Grid
-from ..report.files import write_text
+from .._files import write_text
 
 FRAME = {"frame_id": "map", "units": "m", "note": "local map-frame metres, not WGS84"}
 DIGITS = 6

@@ -10,15 +10,15 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
-from .compare import VARIANTS, Variant, ratios, run_variants
-from .errors import BimnavError, StoreyError
-from .fields import FieldParams
-from .floorplan.build import plan_area
-from .floorplan.inflate import clearance_map
-from .floorplan.rasterize import rasterize
-from .grid import Grid
-from .pipeline import SearchParams, configuration_space
-from .scene import SceneObject
+from ..errors import BimnavError, StoreyError
+from ..floorplan import plan_area
+from ..geometry.rasterize import rasterize
+from ..grid import Grid
+from ..scene import SceneObject
+from .compare import ratios
+from .config import MissionConfig
+from .registry import BASELINE, planner_label
+from .run import Floor, plan_floor
 
 
 @dataclass
@@ -34,7 +34,7 @@ class Evaluation:
         """JSON form: ``missions`` and ``failures`` are counts; the rows are under ``mission_results``
         and ``failure_details``."""
         return {"missions": len(self.missions), "failures": len(self.failures), "planners": self.planners,
-                "baseline": {"planner": "astar", **self.baseline},
+                "baseline": self.baseline,
                 "mission_results": self.missions, "failure_details": self.failures}
 
 
@@ -95,24 +95,28 @@ def _distribution(values: Sequence[float]) -> dict[str, float | None]:
             "p90": round(float(np.percentile(v, 90)), 4)}
 
 
-def evaluate(grid: Grid, spaces: Sequence[SceneObject], *, missions: int = 20, seed: int = 0,
-             variants: Sequence[Variant] = (VARIANTS["mha_smooth"], VARIANTS["mha_danger"]),
-             dangers: dict[str, float] | None = None, robot_radius: float = 0.2,
-             field_params: FieldParams = FieldParams(), search_params: SearchParams = SearchParams(),
+DEFAULT_EVALUATED: tuple[str, ...] = ("mha_smoothed", "mha", "cost")
+
+
+def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: MissionConfig | None = None,
              progress: Callable[[str], None] | None = None) -> Evaluation:
-    """Plan ``missions`` random missions with naive A* and each safe variant; summarise the ratios.
+    """Plan ``missions`` seeded random missions with the baseline and each of the config's planners.
+
+    Missions join walkable points in different spaces of the floor (:func:`region_masks`).
 
     Returns
     -------
     Evaluation
-        ``planners[name]`` has ``length_ratio`` and ``ado_ratio`` (each ``median``, ``p10``,
-        ``p90`` over the missions), ``min_clearance_gain_m``, ``time_s`` and ``failures``.
+        ``planners[key]`` has ``length_ratio`` and ``ado_ratio`` (each ``median``, ``p10``,
+        ``p90`` over the missions), ``min_clearance_gain_m`` and ``time_s``.
     """
-    clearance = clearance_map(grid.walkable, grid.resolution)
-    traversable = configuration_space(grid, clearance, robot_radius)
-    regions = region_masks(grid, spaces, traversable)
-    chosen = sample_missions(grid, regions, traversable, missions, seed)
-    wanted = [VARIANTS["astar"], *[v for v in variants if v.name != "astar"]]
+    config = config or floor.config
+    if config.baseline is None:
+        config = config.with_(baseline=BASELINE)
+    spaces = [o for o in floor.scene.on_storey(floor.grid.storey) if o.role == "space"]
+    regions = region_masks(floor.grid, spaces, floor.traversable)
+    chosen = sample_missions(floor.grid, regions, floor.traversable, missions, seed)
+    keys = config.planner_keys
     rows: list[dict[str, Any]] = []
     failures: list[dict[str, Any]] = []
     for k, m in enumerate(chosen):
@@ -120,9 +124,7 @@ def evaluate(grid: Grid, spaces: Sequence[SceneObject], *, missions: int = 20, s
             progress(f"mission {k + 1}/{len(chosen)}: {m['from']} -> {m['to']}")
         t0 = time.perf_counter()
         try:
-            plans = run_variants(grid, tuple(m["start"]), tuple(m["goal"]), wanted, dangers=dangers,
-                                 robot_radius=robot_radius, field_params=field_params, search_params=search_params,
-                                 clearance=clearance)
+            plans = plan_floor(floor, (m["start"][0], m["start"][1]), (m["goal"][0], m["goal"][1]), config)
         except BimnavError as exc:
             failures.append({**m, "error": str(exc)})
             continue
@@ -136,17 +138,18 @@ def evaluate(grid: Grid, spaces: Sequence[SceneObject], *, missions: int = 20, s
                                             if p is not plans[0] else {})}
         rows.append(row)
     summary: dict[str, dict[str, Any]] = {}
-    for v in wanted[1:]:
-        rs = [r["results"][v.name] for r in rows]
-        summary[v.name] = {
-            "label": v.label,
+    for key in keys[1:]:
+        rs = [r["results"][key] for r in rows]
+        summary[key] = {
+            "label": planner_label(key),
             "length_ratio": _distribution([r["length_ratio"] for r in rs]),
             "ado_ratio": _distribution([r["ado_ratio"] for r in rs]),
             "min_clearance_gain_m": _distribution([r["min_clearance_gain_m"] for r in rs]),
             "time_s": _distribution([r["time_s"] for r in rs]),
         }
     return Evaluation(missions=rows, failures=failures, planners=summary,
-                      baseline={"time_s": _distribution([r["results"]["astar"]["time_s"] for r in rows])})
+                      baseline={"planner": keys[0],
+                                "time_s": _distribution([r["results"][keys[0]]["time_s"] for r in rows])})
 
 
 def evaluation_table(ev: Evaluation) -> str:

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..grid import Grid
+from .grid import Grid
 
 
 def path_length_cells(path: np.ndarray) -> float:

@@ -10,7 +10,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from ..errors import OutputError
+from .errors import OutputError
 
 
 def ensure_dir(path: str | Path) -> Path:

@@ -34,9 +34,9 @@ import numpy as np
 import yaml
 
 from ..errors import InputError, OutputError
-from ..fields import FieldParams, repulsive_field, smooth
+from ..fields import FieldParams, emitter_labels, repulsive_potential
 from ..grid import Grid
-from ..report.files import atomic_path, write_json, write_text
+from .._files import atomic_path, write_json, write_text
 
 FREE_PIXEL = 254
 OCCUPIED_PIXEL = 0
@@ -99,19 +99,13 @@ def map_yaml_text(image: str, grid: Grid, *, mode: str = "trinary", occupied_thr
 # --- the danger mask -------------------------------------------------------------------------
 
 
-def danger_potential(grid: Grid, coefficients: Mapping[int, float], params: FieldParams = FieldParams()) -> np.ndarray:
+def danger_potential(grid: Grid, coefficients: Mapping[int, float], params: FieldParams | None = None) -> np.ndarray:
     """The danger-weighted repulsive potential the planners use, smoothed as ``params`` says.
 
-    ``coefficients`` is ``{emitter label: danger}`` (:func:`bimnav.pipeline.object_coefficients`);
-    labels are :func:`bimnav.pipeline.emitter_labels` (open doors silent, the floor edge one emitter).
+    ``coefficients`` is ``{emitter label: danger}`` (:func:`bimnav.fields.object_coefficients`);
+    labels are :func:`bimnav.fields.emitter_labels` (open doors silent, the floor edge one emitter).
     """
-    from ..pipeline import emitter_labels
-
-    rep = repulsive_field(emitter_labels(grid), coefficients, grid.resolution, k_rep=params.k_rep,
-                          decay=params.decay_m, epsilon=params.epsilon)
-    if params.smoothing_sigma_m > 0:
-        rep = smooth(rep, params.smoothing_sigma_m, grid.resolution)
-    return rep
+    return repulsive_potential(emitter_labels(grid), coefficients, grid.resolution, params or FieldParams())[1]
 
 
 def mask_values(potential: np.ndarray, walkable: np.ndarray, k_rep: float) -> np.ndarray:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import bimnav
-from bimnav.compare import PAPER_VARIANTS, VARIANTS, run_variants
+from bimnav.mission import COMPARE_PLANNERS, MissionConfig, PLANNERS, SearchParams, plan_floor, prepare_floor
 from bimnav.errors import InputError, MissionError, NoPathError
 from bimnav.fields import FieldParams
 from bimnav.io.scene_json import parse_scene
@@ -20,17 +20,45 @@ def corridor():
     return scene, bimnav.floorplan(scene), scene.metadata["missions"][0]
 
 
+def run_planners(grid, m, keys):
+    return [bimnav.plan(grid, m["start"], m["goal"], planner=k, dangers=DANGERS) for k in keys]
+
+
 def test_every_planner_reaches_the_goal_within_its_bound(corridor):
     _, grid, m = corridor
-    plans = run_variants(grid, m["start"], m["goal"], [*PAPER_VARIANTS, VARIANTS["cost"]], dangers=DANGERS)
+    plans = run_planners(grid, m, COMPARE_PLANNERS)
     best = plans[0].metrics["path_length_m"]
     for p in plans:
         assert p.path[0].tolist() == grid.world_to_cell(m["start"]).tolist()
         assert p.path[-1].tolist() == grid.world_to_cell(m["goal"]).tolist()
         assert p.metrics["path_length_m"] >= best - 1e-9
-        assert p.metrics["path_length_m"] <= p.metrics["bound"] * best + 1e-9 or p.planner == "cost"
         # the robot's disc never touches an obstacle
         assert p.metrics["min_clearance_m"] > 0.2
+        if PLANNERS[p.planner].search == "cost":
+            continue  # its bound is on its own cost, checked below
+        assert p.metrics["path_length_m"] <= p.metrics["bound"] * best + 1e-9
+
+
+def test_cost_aware_astar_is_optimal_for_its_cost(corridor):
+    """Cost-aware A*'s cost is no more than the weighted cost of any other planner's path."""
+    from bimnav.search.result import path_length
+
+    _, grid, m = corridor
+    plans = {p.planner: p for p in run_planners(grid, m, COMPARE_PLANNERS)}
+    cost = plans["cost"]
+    assert cost.metrics["bound"] == 1.0
+    u = cost.fields.repulsive_smoothed.astype(np.float64)
+    alpha = cost.search_params.alpha
+
+    def weighted(path):
+        a, b = path[:-1], path[1:]
+        step = np.where(np.abs(a - b).sum(axis=1) == 2, np.sqrt(2), 1.0)
+        return float(np.sum(step * (1 + alpha * u[b[:, 0], b[:, 1]])))
+
+    assert cost.metrics["cost"] == pytest.approx(weighted(cost.path), rel=1e-3)
+    for key, p in plans.items():
+        assert weighted(p.path) >= cost.metrics["cost"] * (1 - 1e-6), key
+    assert path_length(cost.path) * grid.resolution == pytest.approx(cost.metrics["path_length_m"])
 
 
 def test_plans_stay_off_obstacles_in_configuration_space(corridor):
@@ -42,11 +70,11 @@ def test_plans_stay_off_obstacles_in_configuration_space(corridor):
 
 def test_smoothing_and_danger_weighting_keep_farther_from_objects(corridor):
     _, grid, m = corridor
-    plans = {p.planner: p for p in run_variants(grid, m["start"], m["goal"], dangers=DANGERS)}
-    smooth, naive_m = plans["mha_smooth"].metrics, plans["astar"].metrics
+    plans = {p.planner: p for p in run_planners(grid, m, ("astar", "mha_smoothed", "mha"))}
+    smooth, naive_m = plans["mha_smoothed"].metrics, plans["astar"].metrics
     assert smooth["ado_m"] >= 1.2 * naive_m["ado_m"]
     assert smooth["path_length_m"] <= 1.05 * naive_m["path_length_m"]
-    grinder = {r["family"]: r["closest_m"] for r in plans["mha_danger"].closest}["Grinder"]
+    grinder = {r["family"]: r["closest_m"] for r in plans["mha"].closest}["Grinder"]
     naive = {r["family"]: r["closest_m"] for r in plans["astar"].closest}["Grinder"]
     assert grinder >= naive
 
@@ -82,13 +110,15 @@ def test_bad_options_are_input_errors(corridor):
         bimnav.plan(grid, m["start"], m["goal"], planner="dijkstra")
     with pytest.raises(InputError, match="radius"):
         bimnav.plan(grid, m["start"], m["goal"], robot_radius=-1)
-    with pytest.raises(Exception):
+    with pytest.raises(InputError, match="decay_m"):
         FieldParams(decay_m=0)
+    with pytest.raises(InputError, match="w1"):
+        SearchParams(w1=0.5)
 
 
 def test_uniform_variants_ignore_dangers_and_weighted_use_them(corridor):
     _, grid, _ = corridor
-    from bimnav.pipeline import object_coefficients
+    from bimnav.fields import object_coefficients
 
     uniform = object_coefficients(grid, None, 0.5)
     weighted = object_coefficients(grid, DANGERS, 0.5)
@@ -99,14 +129,14 @@ def test_uniform_variants_ignore_dangers_and_weighted_use_them(corridor):
 
 def test_mha_guides_start_at_the_length_of_the_walk_they_prefer(corridor):
     """A danger-weighted D_goal is rescaled so MHA*'s w2 test does not shut the guide out."""
-    from bimnav.pipeline import mha_heuristics
+    from bimnav.fields import mha_guides
 
     _, grid, m = corridor
     p = bimnav.plan(grid, m["start"], m["goal"], planner="mha", dangers=DANGERS,
                     field_params=FieldParams(detour_weight=2.0))
     f, start = p.fields, tuple(p.path[0])
     assert f.goal_distance[start] > f.walk_length[start] * 1.01  # the cost of the walk exceeds its length
-    apf, mix = mha_heuristics(f, start, grid.resolution, 6.0)
+    apf, mix = mha_guides(f, start, grid.resolution, 6.0)
     res = grid.resolution
     assert mix[start] == pytest.approx((f.walk_length[start] + 6.0 * f.repulsive_smoothed[start]) / res, rel=1e-4)
     assert apf[start] == pytest.approx((f.walk_length[start] + 2.0 * f.repulsive_smoothed[start]) / res, rel=1e-4)
@@ -116,7 +146,6 @@ def test_mha_guides_start_at_the_length_of_the_walk_they_prefer(corridor):
 
 
 def test_the_papers_straight_line_heuristics_stay_available(corridor):
-    from bimnav.pipeline import SearchParams
 
     _, grid, m = corridor
     ours = bimnav.plan(grid, m["start"], m["goal"], planner="mha", dangers=DANGERS)
@@ -132,7 +161,6 @@ def test_the_papers_straight_line_heuristics_stay_available(corridor):
 
 def test_cells_touching_only_at_a_corner_are_not_connected_without_corner_cutting():
     from bimnav.grid import Grid
-    from bimnav.pipeline import SearchParams
 
     free = np.zeros((10, 10), bool)
     free[:5, :5] = True

@@ -1,0 +1,189 @@
+"""One frozen settings object per mission: robot, floor, danger policy, fields, search, planners, outputs.
+
+Built once — by the CLI from its options, by a user in Python, or from a YAML/TOML file
+(``--config``) — and read by every step of :func:`bimnav.run_mission`. Nothing downstream
+keeps its own copy of a setting.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import Field, field_validator, model_validator
+
+from .._settings import Settings
+from ..errors import InputError
+from ..fields import FieldParams
+from .plan import SearchParams
+from .registry import BASELINE, PLANNERS
+
+
+class RobotConfig(Settings):
+    """The robot: a disc of ``radius_m`` occupying the height band ``floor_clearance_m .. height_m``."""
+
+    radius_m: float = Field(0.2, ge=0, le=10, description="robot radius, m")
+    height_m: float = Field(1.0, gt=0, le=20, description="top of the height band above the floor, m")
+    floor_clearance_m: float = Field(0.05, ge=0, le=20, description="bottom of the band above the floor, m")
+
+    @model_validator(mode="after")
+    def _band(self) -> RobotConfig:
+        if not self.floor_clearance_m < self.height_m:
+            raise ValueError(f"height_m {self.height_m} must be above floor_clearance_m {self.floor_clearance_m}")
+        return self
+
+
+class FloorConfig(Settings):
+    """Which floor, cut how: storey, cell size, door states, geometry cache."""
+
+    storey: str | None = Field(None, description="storey name or elevation; None: the lowest with walkable space")
+    resolution_m: float = Field(0.05, gt=0, le=10, description="cell size, m")
+    doors: tuple[tuple[str, Literal["open", "closed"]], ...] = Field(
+        (), description="door states by GlobalId, name or family ('*' for all), in order")
+    cache: bool = Field(True, description="read and write the on-disk geometry caches")
+
+    @field_validator("doors", mode="before")
+    @classmethod
+    def _doors(cls, v: Any) -> Any:
+        if isinstance(v, Mapping):
+            return tuple((str(k), str(s).lower()) for k, s in v.items())
+        return v
+
+    @field_validator("resolution_m")
+    @classmethod
+    def _finite(cls, v: float) -> float:
+        if not math.isfinite(v) or v < 1e-4:
+            raise ValueError(f"resolution must be at least 0.0001 m, got {v!r}")
+        return v
+
+    @property
+    def door_states(self) -> dict[str, str] | None:
+        """``{selector: state}`` as :func:`bimnav.floorplan` takes it (None when no door is set)."""
+        return dict(self.doors) or None
+
+
+class DangerConfig(Settings):
+    """Who rates each family and how: assessor, site context, overrides, LLM endpoint."""
+
+    assessor: str = Field("rules", description="rules, openai, llamacpp or manual")
+    context: str | None = Field(None, description="site notes for the assessors")
+    overrides: Path | None = Field(None, description="YAML/JSON file of family -> danger applied on top")
+    manual_file: Path | None = Field(None, description="the danger file of the manual assessor")
+    llm_model: str | None = None
+    base_url: str | None = None
+    api_key: str | None = Field(None, exclude=True, repr=False)
+    model_path: Path | None = None
+    llm_timeout_s: float = Field(120.0, gt=0, le=3600)
+    normalize: Literal["none", "paper"] = "none"
+    refresh: bool = False
+
+    @field_validator("llm_timeout_s")
+    @classmethod
+    def _finite_timeout(cls, v: float) -> float:
+        if not math.isfinite(v):
+            raise ValueError("must be a finite number of seconds")
+        return v
+
+    @model_validator(mode="after")
+    def _manual(self) -> DangerConfig:
+        if self.assessor == "manual" and self.manual_file is None and self.overrides is None:
+            raise ValueError("the manual assessor needs a danger file (manual_file, or overrides)")
+        return self
+
+
+class OutputConfig(Settings):
+    """What a run writes besides its report: figures, exports, timings."""
+
+    figures: bool = True
+    exports: tuple[Literal["nav2"], ...] = ()
+    reproducible: bool = Field(False, description="write timings as 0 so repeated runs are byte-identical")
+
+
+class MissionConfig(Settings):
+    """Every setting of a mission, frozen.
+
+    Examples
+    --------
+    >>> cfg = MissionConfig(robot={"radius_m": 0.3}, planners=("mha", "cost"))
+    >>> cfg.robot.radius_m, cfg.planners, cfg.baseline
+    (0.3, ('mha', 'cost'), 'astar')
+    >>> cfg.robot.radius_m = 1.0
+    Traceback (most recent call last):
+    ...
+    pydantic_core._pydantic_core.ValidationError: 1 validation error for RobotConfig
+    ...
+    >>> MissionConfig(planners=("dijkstra",))
+    Traceback (most recent call last):
+    ...
+    bimnav.errors.InputError: invalid planner keys (MissionConfig planners): unknown planner 'dijkstra' (choose from astar, mha_unsmoothed, mha_smoothed, mha, cost)
+    """
+
+    robot: RobotConfig = RobotConfig()
+    floor: FloorConfig = FloorConfig()
+    danger: DangerConfig = DangerConfig()
+    fields: FieldParams = FieldParams()
+    search: SearchParams = SearchParams()
+    planners: tuple[str, ...] = Field(("mha",), min_length=1, description="planner keys, in order")
+    baseline: str | None = Field(BASELINE, description="planner every other is compared against (None: none)")
+    outputs: OutputConfig = OutputConfig()
+
+    @field_validator("planners", "baseline")
+    @classmethod
+    def _known(cls, v: Any) -> Any:
+        for key in (v,) if isinstance(v, str) else (v or ()):
+            if key not in PLANNERS:
+                raise ValueError(f"unknown planner {key!r} (choose from {', '.join(PLANNERS)})")
+        return v
+
+    @property
+    def planner_keys(self) -> tuple[str, ...]:
+        """The planners a mission runs: the baseline first (once), then ``planners``."""
+        keys = [self.baseline] if self.baseline else []
+        keys += [k for k in self.planners if k not in keys]
+        return tuple(keys)
+
+    def with_(self, **sections: Any) -> MissionConfig:
+        """A copy with whole sections or nested fields replaced, validated again.
+
+        >>> MissionConfig().with_(robot={"radius_m": 0.1}).robot.radius_m
+        0.1
+        """
+        data = self.model_dump(mode="python", exclude_unset=True)  # keeps which fields a user set
+        for name, value in sections.items():
+            if isinstance(value, Settings):
+                value = value.model_dump(mode="python", exclude_unset=True)
+            if isinstance(value, Mapping) and name in type(self).model_fields and name not in ("planners",):
+                data[name] = {**data.get(name, {}), **value}
+            else:
+                data[name] = value
+        if self.danger.api_key is not None:  # excluded from dumps, kept in copies
+            data.setdefault("danger", {}).setdefault("api_key", self.danger.api_key)
+        return MissionConfig.checked(data)
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> MissionConfig:
+        """Read a YAML (``.yaml``/``.yml``) or TOML (``.toml``) config file.
+
+        The file holds the sections of this class (``robot:``, ``floor:``, ``danger:``,
+        ``fields:``, ``search:``, ``planners:``, ``baseline:``, ``outputs:``); anything else
+        is an :class:`InputError`.
+        """
+        p = Path(path)
+        try:
+            text = p.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise InputError(f"cannot read the config file {p}: {exc}") from None
+        try:
+            data = tomllib.loads(text) if p.suffix.lower() == ".toml" else yaml.safe_load(text)
+        except (tomllib.TOMLDecodeError, yaml.YAMLError) as exc:
+            raise InputError(f"the config file {p} is not valid {'TOML' if p.suffix.lower() == '.toml' else 'YAML'}: "
+                             f"{str(exc).splitlines()[0]}") from None
+        if data is None:
+            data = {}
+        if not isinstance(data, dict):
+            raise InputError(f"the config file {p} must hold a mapping of sections")
+        return cls.checked(data)

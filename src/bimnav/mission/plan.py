@@ -1,0 +1,195 @@
+"""One planner on one mission on a grid: fields, search and metrics.
+
+The searches (:data:`bimnav.mission.registry.PLANNERS` names the variants):
+
+``astar``
+    Naive A*, Euclidean heuristic, geometric cost: the paper's baseline.
+``mha``
+    Shared Multi-Heuristic A*: an admissible anchor plus two inadmissible guides built from
+    the potential field (:func:`bimnav.fields.mha_guides`). By default the anchor is the
+    walking distance to the goal and D_goal the danger-weighted walking distance;
+    ``SearchParams.anchor`` and ``FieldParams.attraction`` set to ``"euclidean"`` give the
+    paper's straight lines. Path cost stays geometric length, so the result is within
+    ``w1 * w2`` of the shortest path.
+``cost``
+    Cost-aware A*: the repulsive potential enters the edge cost,
+    ``length x (1 + alpha x U_rep)``, as Nav2's Smac 2D planner does; optimal for that cost.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import Field
+
+from .. import search
+from .._settings import Settings
+from ..errors import InputError, NoPathError
+from ..fields import FieldParams, PotentialFields, build_fields, emitter_labels, mha_guides, object_coefficients
+from ..floorplan import clearance_map, configuration_space, mission_cells
+from ..grid import Grid
+from ..metrics import closest_approaches, path_metrics
+from ..search import SearchResult
+from .registry import PlannerSpec, planner_spec
+
+
+class SearchParams(Settings):
+    """Search settings shared by the planners (frozen; ``model_copy(update=...)`` for a variant)."""
+
+    w1: float = Field(1.5, ge=1.0, le=100.0, description="MHA* inflation of each heuristic")
+    w2: float = Field(1.5, ge=1.0, le=100.0, description="MHA* factor of inadmissible over anchor keys")
+    variant: Literal["shared", "independent"] = "shared"
+    anchor: Literal["euclidean", "geodesic"] = Field("geodesic", description="MHA* anchor heuristic: the paper's straight line or the walking distance (same bound, far fewer expansions on floors of rooms)")
+    apf_weight: float = Field(6.0, ge=0.0, le=1e4, description="weight of U_rep in the D_goal+potential MHA* heuristic (the APF guide itself weighs it 2/k_att)")
+    alpha: float = Field(1.0, ge=0.0, le=1e4, description="cost-aware A*: edge cost = length * (1 + alpha * U_rep)")
+    heuristic: Literal["euclidean", "octile", "geodesic"] = Field("euclidean", description="A* and cost-aware A* heuristic: the paper's straight line, octile, or the walking distance (same optimal path, far fewer expansions on floors of rooms)")
+    allow_corner_cutting: bool = False
+    max_expansions: int | None = Field(None, gt=0)
+    time_budget_s: float | None = Field(None, gt=0)
+
+
+@dataclass
+class Plan:
+    """The outcome of one planner on one mission.
+
+    ``field_params`` and ``search_params`` are the settings this planner actually ran with
+    (an unsmoothed variant's sigma is 0, cost-aware A* measures D_goal as a straight line).
+    """
+
+    planner: str  # registry key
+    label: str
+    path: np.ndarray  # (N, 2) cells, start to goal
+    waypoints: np.ndarray  # (N, 2) world metres
+    metrics: dict[str, Any]
+    closest: list[dict[str, Any]]
+    fields: PotentialFields | None
+    coefficients: dict[int, float]
+    search: SearchResult
+    robot_radius: float
+    resolution: float
+    field_params: FieldParams | None
+    search_params: SearchParams
+
+    @property
+    def params(self) -> dict[str, Any]:
+        """The settings this plan ran with, JSON-ready (``report.json``'s ``params``)."""
+        out: dict[str, Any] = {"robot_radius_m": self.robot_radius, "resolution_m": self.resolution}
+        if self.field_params is not None:
+            out["fields"] = self.field_params.model_dump()
+        out["search"] = self.search_params.model_dump()
+        out["label"] = self.label
+        return out
+
+    def summary(self) -> dict[str, Any]:
+        """JSON-ready numbers of this plan (what ``report.json`` holds per planner)."""
+        out: dict[str, Any] = {"planner": self.planner}
+        out.update({k: _round(v) for k, v in self.metrics.items()})
+        out["closest_approach"] = self.closest
+        out["params"] = self.params
+        return out
+
+
+def _round(v: Any) -> Any:
+    if isinstance(v, float):
+        return round(v, 6) if np.isfinite(v) else None
+    return v
+
+
+def check_robot_radius(robot_radius: float) -> float:
+    """``robot_radius`` as a float, or an :class:`InputError` when it is not in [0, 10] m."""
+    if not (isinstance(robot_radius, (int, float)) and np.isfinite(robot_radius) and 0 <= robot_radius <= 10):
+        raise InputError(f"robot radius must be between 0 and 10 m, got {robot_radius!r}")
+    return float(robot_radius)
+
+
+def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float], *,
+         planner: str | PlannerSpec = "mha", robot_radius: float = 0.2, dangers: Mapping[str, float] | None = None,
+         field_params: FieldParams | None = None, search_params: SearchParams | None = None,
+         traversable: np.ndarray | None = None, clearance: np.ndarray | None = None) -> Plan:
+    """Plan one mission on a grid with one planner of the registry.
+
+    Parameters
+    ----------
+    grid
+        The floor plan (:func:`bimnav.floorplan`).
+    start_xy, goal_xy
+        World (x, y) in metres.
+    planner
+        A key of :data:`bimnav.mission.registry.PLANNERS` (``astar``, ``mha``, ``cost``, ...).
+    robot_radius
+        Metres; obstacles are inflated by it (configuration space).
+    dangers
+        ``{family: coefficient}`` from :func:`bimnav.assess`, used by danger-weighted planners;
+        objects of other families get ``field_params.default_danger``.
+    traversable, clearance
+        Precomputed configuration space (for this ``robot_radius``) and real clearance map,
+        to reuse across planners; a ``traversable`` of another shape is an error.
+
+    Raises
+    ------
+    InputError
+        An unknown planner, a radius outside [0, 10] m, a ``traversable`` of the wrong shape.
+    MissionError
+        Start or goal off the map, inside an obstacle or closer to one than the radius.
+    NoPathError
+        The goal cannot be reached.
+
+    Examples
+    --------
+    >>> from bimnav.grid import Grid
+    >>> g = Grid(0.1, (0.0, 0.0), np.ones((20, 40), bool), np.full((20, 40), -1))
+    >>> p = plan(g, (0.5, 1.0), (3.5, 1.0), planner="astar", robot_radius=0.0)
+    >>> round(p.metrics["path_length_m"], 2), p.label
+    (3.0, 'Naive A*')
+    """
+    spec = planner if isinstance(planner, PlannerSpec) else planner_spec(planner)
+    robot_radius = check_robot_radius(robot_radius)
+    fp = field_params if field_params is not None else FieldParams()
+    sp = search_params if search_params is not None else SearchParams()
+    if clearance is None:
+        clearance = clearance_map(grid.walkable, grid.resolution)
+    if traversable is None:
+        traversable = configuration_space(clearance, robot_radius, grid.walkable)
+    elif traversable.shape != grid.shape:
+        raise InputError(f"traversable mask of shape {traversable.shape} for a grid of shape {grid.shape}")
+    start, goal = mission_cells(grid, traversable, start_xy, goal_xy, sp.allow_corner_cutting)
+    if not spec.smoothing:
+        fp = fp.model_copy(update={"smoothing_sigma_m": 0.0})
+    if spec.search == "cost":  # cost-aware A* reads only the repulsive potential: skip the walking distance
+        fp = fp.model_copy(update={"attraction": "euclidean"})
+    coefficients = object_coefficients(grid, dangers if spec.danger_weighted else None, fp.default_danger,
+                                       fp.boundary_danger)
+    common: dict[str, Any] = dict(allow_corner_cutting=sp.allow_corner_cutting, max_expansions=sp.max_expansions,
+                                  time_budget_s=sp.time_budget_s)
+    t0 = time.perf_counter()
+    fields = None
+    if spec.search == "astar":
+        result = search.astar(traversable, start, goal, heuristic=sp.heuristic, **common)
+    else:
+        fields = build_fields(emitter_labels(grid), goal, coefficients, grid.resolution, fp,
+                              walkable=traversable, allow_corner_cutting=sp.allow_corner_cutting)
+        if spec.search == "mha":
+            result = search.mhastar(traversable, start, goal,
+                                    heuristics=mha_guides(fields, start, grid.resolution, sp.apf_weight),
+                                    w1=sp.w1, w2=sp.w2, variant=sp.variant, anchor_heuristic=sp.anchor, **common)
+        else:
+            result = search.cost_astar(traversable, start, goal, fields.repulsive_smoothed, alpha=sp.alpha,
+                                       heuristic=sp.heuristic, **common)
+    elapsed = time.perf_counter() - t0
+    if not result.found:
+        why = {"max_expansions": "the expansion limit was reached", "time_budget": "the time budget ran out"}
+        raise NoPathError(f"{spec.key}: no path found ({why.get(result.status, 'the goal is unreachable')})",
+                          "raise --max-expansions / --time-budget, or check doors and the robot radius")
+    metrics = path_metrics(grid, result.path, clearance)
+    metrics.update({"expansions": int(result.expansions), "time_s": elapsed, "search_time_s": float(result.time_s),
+                    "bound": float(result.bound), "cost": float(result.cost)})
+    return Plan(planner=spec.key, label=spec.label, path=result.path, waypoints=grid.cell_to_world(result.path),
+                metrics=metrics,
+                closest=closest_approaches(grid, result.path, [i for i in coefficients if i < len(grid.objects)],
+                                           coefficients),
+                fields=fields, coefficients=coefficients, search=result, robot_radius=robot_radius,
+                resolution=grid.resolution, field_params=None if spec.search == "astar" else fp, search_params=sp)
