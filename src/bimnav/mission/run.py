@@ -192,8 +192,8 @@ def prepare_floor(model: str | Path | Scene, config: MissionConfig | None = None
     --------
     >>> from bimnav.examples import example_path
     >>> floor = prepare_floor(example_path("corridor.json"))
-    >>> floor.grid.storey, sorted(floor.danger_of)[:2]
-    ('Level 1', ['Angle Grinder', 'Delivery Robot'])
+    >>> floor.grid.storey, floor.danger_of["Grinder"]
+    ('Level 1', 0.9)
     """
     config = config or MissionConfig()
     say = progress or _quiet
