@@ -72,6 +72,9 @@ class SceneObject:
     danger: float | None = None  # a danger coefficient given by the model itself (e.g. JSON scene)
     state: str | None = None  # doors: "open" / "closed"; None = the default (open)
     tags: tuple[str, ...] = ()  # free-form markers, e.g. ("stair",)
+    object_type: str | None = None  # IFC ObjectType (user-defined type text)
+    predefined_type: str | None = None  # IFC PredefinedType (e.g. ELEVATOR, FORKLIFT), NOTDEFINED/USERDEFINED dropped
+    classification: tuple[str, ...] = ()  # "System:Identification Name" per IfcClassificationReference
 
     @property
     def family_key(self) -> str:
@@ -117,6 +120,10 @@ class Family:
     storeys: list[str]
     object_ids: list[int]
     given_danger: float | None = None
+    classes: list[str] = field(default_factory=list)  # every IFC class among the members, sorted
+    object_types: list[str] = field(default_factory=list)
+    predefined_types: list[str] = field(default_factory=list)
+    classification: list[str] = field(default_factory=list)
 
     def as_prompt_record(self, max_items: int = 5) -> dict[str, Any]:
         """The family as plain JSON data for a prompt (untrusted text, quoted by json.dumps)."""
@@ -127,6 +134,9 @@ class Family:
             "names": self.names[:max_items],
             "descriptions": self.descriptions[:max_items],
             "properties": dict(list(self.properties.items())[:20]),
+            **({"object_types": self.object_types[:max_items]} if self.object_types else {}),
+            **({"predefined_types": self.predefined_types[:max_items]} if self.predefined_types else {}),
+            **({"classification": self.classification[:max_items]} if self.classification else {}),
         }
 
 
@@ -178,9 +188,11 @@ class Scene:
                     props.setdefault(k, v)
             classes = [o.ifc_class for o in objs if o.ifc_class]
             dangers = [o.danger for o in objs if o.danger is not None]
+            # the majority class; ties go to the alphabetically first, never to hash order
+            majority = min(set(classes), key=lambda c: (-classes.count(c), c)) if classes else None
             out.append(Family(
                 key=key,
-                ifc_class=max(set(classes), key=classes.count) if classes else None,
+                ifc_class=majority,
                 count=len(objs),
                 names=names,
                 descriptions=descs,
@@ -188,5 +200,9 @@ class Scene:
                 storeys=sorted({o.storey for o in objs if o.storey}),
                 object_ids=[o.id for o in objs],
                 given_danger=max(dangers) if dangers else None,
+                classes=sorted(set(classes)),
+                object_types=list(dict.fromkeys(o.object_type for o in objs if o.object_type)),
+                predefined_types=list(dict.fromkeys(o.predefined_type for o in objs if o.predefined_type)),
+                classification=list(dict.fromkeys(c for o in objs for c in o.classification)),
             ))
         return out

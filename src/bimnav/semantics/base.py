@@ -36,6 +36,12 @@ class Danger(BaseModel):
     raw: str | None = None
     floor_applied: bool = False
     rating: float | None = Field(default=None, ge=0.0, le=1.0)
+    low: float | None = Field(default=None, ge=0.0, le=1.0, description="lower end of the credible interval")
+    high: float | None = Field(default=None, ge=0.0, le=1.0, description="upper end of the credible interval")
+    evidence: str | None = Field(default=None, description="how the value was found: exact, fuzzy, class, unknown, "
+                                                            "llm, fused, manual, model")
+    samples: int = 0
+    agreement: float | None = Field(default=None, ge=0.0, le=1.0, description="how much the LLM samples agree")
 
     def as_dict(self) -> dict[str, Any]:
         """A JSON-ready dict (family, ifc_class, count, danger, reason, source, ...).
@@ -53,6 +59,9 @@ class Rating:
     danger: float
     reason: str
     raw: str | None = None
+    low: float | None = None  # credible interval of the rating, when the backend knows one
+    high: float | None = None
+    evidence: str | None = None  # exact, fuzzy, class, unknown (rules); llm; manual
 
 
 @runtime_checkable
