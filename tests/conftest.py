@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -40,9 +41,19 @@ def scenes(shared_ifc):
     return get
 
 
+def require_shared(paths) -> None:
+    """Skip (outside CI) or fail (with ``CI`` set) when files of ``../shared`` are missing."""
+    missing = [str(p) for p in paths if not Path(p).exists()]
+    if not missing:
+        return
+    message = f"shared files missing (expected in ../shared beside the repo): {', '.join(missing)}"
+    if os.environ.get("CI"):
+        pytest.fail(message)
+    pytest.skip(message)
+
+
 @pytest.fixture(scope="session")
 def shared_ifc() -> dict[str, Path]:
-    missing = [str(p) for p in IFC_MODELS.values() if not p.exists()]
-    if missing:
-        pytest.fail(f"shared IFC models missing (expected beside the repo): {missing}")
+    """Paths of the public IFC models in ../shared/data/ifc (skip without them, fail in CI)."""
+    require_shared(IFC_MODELS.values())
     return dict(IFC_MODELS)

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from ..errors import StoreyError
+from ..semantics import assessor_names
 from .common import DEFAULTS, add_config_option, mission_config, setting
 
 
@@ -15,7 +16,7 @@ def add_assessor_options(p: argparse.ArgumentParser) -> None:
     """Add the danger-assessment options (``--assessor``, ``--context``, ``--overrides``, ...) to ``p``."""
     d = DEFAULTS.danger
     g = p.add_argument_group("danger assessment")
-    setting(g, "--assessor", choices=["rules", "openai", "llamacpp", "manual"], section="danger", name="assessor",
+    setting(g, "--assessor", choices=assessor_names(), section="danger", name="assessor",
             help="who rates each family's danger: rules (offline default), openai (any OpenAI-compatible "
                  "endpoint), llamacpp (a local GGUF file), manual (a file)")
     ctx = g.add_mutually_exclusive_group()

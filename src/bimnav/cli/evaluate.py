@@ -49,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
     ev = evaluate(floor, missions=args.missions, seed=args.seed, progress=say)
     doc = ev.as_dict()
     doc.update({"model": str(args.model), "storey": grid.storey, "seed": args.seed,
-                "robot_radius_m": config.robot.radius_m})
+                "robot_radius_m": config.robot.radius_m, "families": floor.danger_rows})
     table = evaluation_table(ev)
     if args.out:
         out = ensure_dir(args.out)

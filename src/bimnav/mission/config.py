@@ -19,6 +19,7 @@ from pydantic import Field, field_validator, model_validator
 from .._settings import Settings
 from ..errors import InputError
 from ..fields import FieldParams
+from ..semantics import assessor_names
 from .plan import SearchParams
 from .registry import BASELINE, PLANNERS
 
@@ -69,7 +70,7 @@ class FloorConfig(Settings):
 class DangerConfig(Settings):
     """Who rates each family and how: assessor, site context, overrides, LLM endpoint."""
 
-    assessor: str = Field("rules", description="rules, openai, llamacpp or manual")
+    assessor: str = Field("rules", description="a registered assessor: rules, openai, llamacpp, manual, ...")
     context: str | None = Field(None, description="site notes for the assessors")
     overrides: Path | None = Field(None, description="YAML/JSON file of family -> danger applied on top")
     manual_file: Path | None = Field(None, description="the danger file of the manual assessor")
@@ -80,6 +81,13 @@ class DangerConfig(Settings):
     llm_timeout_s: float = Field(120.0, gt=0, le=3600)
     normalize: Literal["none", "paper"] = "none"
     refresh: bool = False
+
+    @field_validator("assessor")
+    @classmethod
+    def _registered(cls, v: str) -> str:
+        if v not in assessor_names():
+            raise ValueError(f"unknown assessor {v!r} (choose from {', '.join(assessor_names())})")
+        return v
 
     @field_validator("llm_timeout_s")
     @classmethod

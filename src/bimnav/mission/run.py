@@ -161,12 +161,16 @@ def assess_families(families: Sequence[Family], config: MissionConfig) -> tuple[
     return list(dangers), lines
 
 
+def _scene_name(scene: Scene) -> str:
+    return Path(scene.source).name if scene.source else "the scene"
+
+
 def _check_raster_options(scene: Scene, config: MissionConfig) -> None:
     given = config.floor.model_fields_set & {"storey", "resolution_m", "doors"}
     if scene.raster is None or not given:
         return
     names = {"storey": "storey", "resolution_m": "resolution", "doors": "doors"}
-    raise InputError(f"{scene.name or 'this map'} is already a grid: {', '.join(names[g] for g in sorted(given))} "
+    raise InputError(f"{_scene_name(scene)} is already a grid: {', '.join(names[g] for g in sorted(given))} "
                      "cannot be set for it", "drop those options for ROS maps (the map's own resolution is used)")
 
 
@@ -205,7 +209,7 @@ def prepare_floor(model: str | Path | Scene, config: MissionConfig | None = None
     families = floor_families(scene, grid)
     say(f"assessing {len(families)} families with the {config.danger.assessor} assessor")
     dangers, warned = assess_families(families, config)
-    name = str(model) if not isinstance(model, Scene) else (scene.name or "scene")
+    name = str(model) if not isinstance(model, Scene) else _scene_name(scene)
     return Floor(config=config, scene=scene, grid=grid, clearance=clearance, traversable=traversable,
                  families=families, dangers=dangers, warnings=warned, model=name)
 
