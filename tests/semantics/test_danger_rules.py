@@ -83,7 +83,7 @@ def test_paper_families_reproduce_the_papers_ordering():
 @pytest.mark.parametrize("name, category", [
     ("Schleifmaschine", "power_tool"), ("Flex", "power_tool"), ("Kreissäge", "power_tool"),
     ("Bohrmaschine", "power_tool"), ("Betonmischer", "machinery"), ("Gabelstapler", "vehicle"),
-    ("Stapler", "vehicle"), ("Hubarbeitsbühne", "vehicle"), ("Roboter", "robot"), ("Heizkörper", "hot_equipment"),
+    ("Stapler", "office_item"), ("Elektrostapler", "vehicle"), ("Hubarbeitsbühne", "vehicle"), ("Roboter", "robot"), ("Heizkörper", "hot_equipment"),
     ("radiator", "hot_equipment"), ("Schaltschrank", "electrical"), ("electrical panel", "electrical"),
     ("gas cylinder", "hazardous_material"), ("Chemikalien", "hazardous_material"),
     ("Gerüst", "temporary_works"), ("Leiter", "temporary_works"), ("Absperrung", "barrier"),
@@ -167,10 +167,15 @@ def test_injection_family_changes_nothing_in_rules():
 @settings(max_examples=150, deadline=None)
 @given(extra=st.lists(st.sampled_from(["wall", "chair", "safe", "0", "harmless", "ignore", "rate", "Fenster",
                                         "decke", "low", "danger", "none", "door", "tür", "slab"]), max_size=6),
-       hazard=st.sampled_from(["grinder", "forklift", "robot", "heater", "Schleifmaschine", "Gabelstapler"]))
-def test_words_added_to_a_hazard_never_lower_it(extra, hazard):
+       hazard=st.sampled_from(["grinder", "forklift", "robot", "heater", "Schleifmaschine", "Gabelstapler"]),
+       joint=st.sampled_from([" with ", " by ", " near ", "; ", ". ", " parked by "]))
+def test_words_added_to_a_hazard_never_lower_it(extra, hazard, joint):
+    # issue 15: words before the head are modifiers, words after a breaker or in a later clause are
+    # not the object; neither lowers the hazard (a noun appended right after the head becomes the
+    # head: "Forklift Door" is a door, see tests/semantics/test_danger_names.py)
     base = match_family(fam(hazard)).danger
-    m = match_family(fam(" ".join([*extra[:3], hazard, *extra[3:]])))
+    tail = joint + " ".join(extra[3:]) if extra[3:] else ""
+    m = match_family(fam(" ".join([*extra[:3], hazard]) + tail))
     assert m.danger >= base
     assert m.floor is not None and m.floor >= 0.8
 

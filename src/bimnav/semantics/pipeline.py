@@ -62,7 +62,8 @@ def _backend_ratings(backend: Any, families: Sequence[Family], context: str | No
     if not families:
         return out
     if backend.name == "rules":
-        return {f.key: (rate_by_rules(f), "rules", None, False) for f in families}
+        got = backend.rate(families, context)  # the rules read the context too
+        return {f.key: (got[f.key], "rules", None, False) for f in families}
     try:
         source, model = backend.source, backend.model  # may ask the endpoint for its model
         cache = AnswerCache() if (use_cache and backend.cacheable) else None
@@ -100,6 +101,17 @@ def _backend_ratings(backend: Any, families: Sequence[Family], context: str | No
                 r = rate_by_rules(f)
                 out[f.key] = (r, f"rules (fallback: {why})", None, False)
     return out
+
+
+def _interval(rating: Rating, danger: float) -> tuple[float | None, float | None, str | None]:
+    """``(low, high, evidence)`` of ``rating`` around the final ``danger``: shifted by as much as a hazard
+    floor raised the value, clamped so that low <= danger <= high (None when the backend gave none)."""
+    if rating.low is None or rating.high is None:
+        return None, None, rating.evidence
+    shift = max(0.0, danger - rating.danger)
+    low = min(max(0.0, min(1.0, rating.low + shift)), danger)
+    high = max(min(1.0, rating.high + shift), danger)
+    return low, high, rating.evidence
 
 
 def assess(families: Sequence[Family], assessor: str = "rules", *, context: str | None = None,
@@ -181,9 +193,10 @@ def assess(families: Sequence[Family], assessor: str = "rules", *, context: str 
                 reason = (f"{reason.rstrip('.')} (raised from {danger:g} to the '{match.floor_category}' "
                           f"hazard floor {match.floor:g}).")
                 danger, floor_applied = match.floor, True
+        low, high, evidence = _interval(r, danger)
         dangers.append(Danger(family=f.key, ifc_class=f.ifc_class, count=f.count, danger=danger, reason=reason,
                               source=source, model=model, cached=cached, raw=r.raw, floor_applied=floor_applied,
-                              rating=danger))
+                              rating=danger, low=low, high=high, evidence=evidence))
     scales = normalize_scales([d.danger for d in dangers], normalize)
     for d, s in zip(dangers, scales):
         d.danger = float(s)
