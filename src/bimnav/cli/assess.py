@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..errors import StoreyError
+from ..errors import InputError, StoreyError
 from .common import DEFAULTS, add_config_option, mission_config, setting
 
 
@@ -52,7 +52,11 @@ def print_warnings(lines: list[str]) -> None:
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("assess", help="rate the danger of every object family in a model, with reasons",
                        description="Print the danger coefficient and reason of every object family in MODEL.")
-    p.add_argument("model", help="model file: .ifc, .json scene, .gltf/.glb/.obj")
+    p.add_argument("model", nargs="?", help="model file: .ifc, .json scene, .gltf/.glb/.obj (not with --benchmark)")
+    p.add_argument("--benchmark", nargs="?", const="", metavar="FILE",
+                   help="rate the names of a danger benchmark CSV (name, tier, ...; default "
+                        "tests/data/danger_names.csv) with the rules and print per-tier medians, pairwise "
+                        "ordering accuracy, tier confusion and the time per 200 families")
     p.add_argument("--storey", help="only families with objects on this storey (by name)")
     p.add_argument("--json", action="store_true",
                    help="print one JSON list of {family, ifc_class, count, danger, reason, source, ...}")
@@ -61,7 +65,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def run_benchmark(args: argparse.Namespace) -> int:
+    """``bimnav assess --benchmark [FILE]``: the rules on a named benchmark."""
+    from ..semantics.benchmark import format_score, load_benchmark, score
+
+    s = score(load_benchmark(args.benchmark or None))
+    if args.json:
+        print(json.dumps(s, ensure_ascii=False, indent=1))
+    else:
+        print(format_score(s))
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.benchmark is not None:
+        if args.model is not None:
+            raise InputError("give either MODEL or --benchmark, not both")
+        return run_benchmark(args)
+    if args.model is None:
+        raise InputError("bimnav assess needs a MODEL file (or --benchmark [FILE])")
     from ..mission import assess_families
     from ..mission.run import load_model
     from ..semantics import danger_table

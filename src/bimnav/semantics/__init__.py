@@ -4,9 +4,10 @@
 >>> from bimnav.semantics import assess, danger_table
 >>> print(danger_table(assess([Family("Grinder", None, 1, [], [], {}, [], [])])))
 Object evaluation and danger coefficients
-  Grinder (x1)  0.90  Power tool with cutting or rotating parts that can cause serious injury and damage (rule 'power_tool', matched 'grinder').  [rules]
+  Grinder (x1)  0.90  Power tool with a cutting, abrasive or rotating part: laceration and entanglement (rule 'power_tool', matched 'grinder').  [rules]
 
-Backends: ``rules`` (offline default), ``openai`` (any OpenAI-compatible endpoint), ``llamacpp``
+Backends: ``rules`` (offline default; reads the whole name in en/de/fr/es/it, see
+:mod:`bimnav.semantics.rules`), ``openai`` (any OpenAI-compatible endpoint), ``llamacpp``
 (a local GGUF file) and ``manual`` (a YAML/JSON file). See docs/danger.md.
 """
 

@@ -97,11 +97,17 @@ def score(rows: list[BenchmarkName], ratings: Mapping[str, float] | None = None,
     >>> s["pairs"]["high>low"], s["medians"]["medium"]
     (1.0, 0.5)
     """
-    from bimnav.semantics.rules import match_family
+    from bimnav.semantics.rules import _normalise, ifc_ancestors, match_family, taxonomy
 
     fams = [r.family() for r in rows]
-    ms_per_200 = None
+    ms_per_200 = ms_cold = None
     if ratings is None:
+        taxonomy(), ifc_ancestors("IfcWall"), _normalise("qxzvbnmk")  # one-time loads and imports
+        _normalise.cache_clear()  # the first 200 with cold word caches
+        t0 = time.perf_counter()
+        for f in fams[:200]:
+            match_family(f)
+        ms_cold = (time.perf_counter() - t0) * 1000 * 200 / max(1, min(200, len(fams)))
         matches = [match_family(f) for f in fams]
         ratings = {r.name: m.danger for r, m in zip(rows, matches)}
         floors = {r.name: m.floor for r, m in zip(rows, matches)}
@@ -131,6 +137,7 @@ def score(rows: list[BenchmarkName], ratings: Mapping[str, float] | None = None,
         "low_with_floor": sorted(r.name for r in rows if r.tier == "low" and floors.get(r.name) is not None),
         "misplaced": wrong,
         "ms_per_200": ms_per_200,
+        "ms_per_200_cold": ms_cold,
     }
 
 
@@ -150,7 +157,8 @@ def format_score(s: Mapping[str, Any]) -> str:
     lines.append(f"low-tier names with a hazard floor: {len(s['low_with_floor'])}"
                  + (f" ({', '.join(s['low_with_floor'][:8])})" if s["low_with_floor"] else ""))
     if s.get("ms_per_200") is not None:
-        lines.append(f"time per 200 families: {s['ms_per_200']:.1f} ms")
+        lines.append(f"time per 200 families: {s['ms_per_200']:.1f} ms (first pass, cold word caches: "
+                     f"{s['ms_per_200_cold']:.1f} ms)")
     if s["misplaced"]:
         lines.append("rated outside their tier:")
         lines += [f"  {tier:<6} {value:.2f}  {name}" for tier, name, value in s["misplaced"][:40]]

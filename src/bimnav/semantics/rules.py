@@ -146,6 +146,9 @@ def _load(rules_text: str, lexicons: dict[str, str]) -> Taxonomy:
             head_first.add(lang)
         langs = frozenset({lang})
         upper = {str(u) for u in lex.get("upper_only", [])}
+        for abbr, (cid, expansion) in (lex.get("abbreviations") or {}).items():  # before the terms: they win
+            add((str(abbr),), Entry(str(abbr).upper(), "noun", str(cid), langs, expands=str(expansion),
+                                    upper_only=str(abbr) in upper))
         for cid, terms in lex.get("terms", {}).items():
             if cid not in by_id:
                 raise ValueError(f"lexicon/{lang}.yaml: unknown category {cid!r}")
@@ -166,9 +169,6 @@ def _load(rules_text: str, lexicons: dict[str, str]) -> Taxonomy:
                 add(words, entry)
                 if lang == "de" and len(words) == 1 and len(words[0]) >= 4:
                     tails.setdefault(words[0], entry)
-        for abbr, (cid, expansion) in (lex.get("abbreviations") or {}).items():
-            add((str(abbr),), Entry(str(abbr).upper(), "noun", str(cid), langs, expands=str(expansion),
-                                    upper_only=str(abbr) in upper))
         for adj, value in (lex.get("adjectives") or {}).items():
             add(_phrase_words(str(adj)), Entry(str(adj), "adj", None, langs, raise_to=float(value)))
         for key, kind in (("with_words", "with"), ("breakers", "break"), ("neg_after", "negafter"),

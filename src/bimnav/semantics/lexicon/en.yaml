@@ -121,7 +121,7 @@ terms:
     pipe, pipes, pipework, cable tray, cable ladder, trunking, conduit, sprinkler head, valve, damper,
     speaker, loudspeaker, ceiling fan, extract fan, exhaust fan, roller blind, blind, camera, cctv, access control, card reader, intercom, data outlet, floor box,
     radiator valve, drain, gully, floor drain, cleanout, meter, clock, wifi access point, access point]
-  railing: [railing, railings, handrail, hand rail, guardrail, guard rail, balustrade, crash rail,
+  railing: [rail, rails, railing, railings, handrail, hand rail, guardrail, guard rail, balustrade, crash rail,
     bumper rail, wall guard, corner guard, kick plate rail, pedestrian guard rail, bollard, bollards,
     rack protector, column guard, column protector, kerb, curb]
   door: [door, doors, doorway, door frame, gate, gates, doorset, door set, roller shutter, shutter, rolling door,
