@@ -281,10 +281,10 @@ def _normalise(word: str) -> tuple[str, str, Entry | None]:
         from rapidfuzz.distance import OSA
 
         pool = tax.fuzzy.get(word[0], ())
-        limit = 1 if len(word) < 8 else 2
-        hit = process.extractOne(word, pool, scorer=OSA.distance, score_cutoff=limit)
-        if hit is not None:
-            return hit[0], "fuzzy", None
+        limit = 1 if len(word) < 10 else 2
+        for cand, _dist, _ in process.extract(word, pool, scorer=OSA.distance, score_cutoff=limit, limit=5):
+            if abs(len(cand) - len(word)) <= 1:  # a typo, not a different, shorter word ("gradient" is no "gradin")
+                return cand, "fuzzy", None
     return word, "", None
 
 

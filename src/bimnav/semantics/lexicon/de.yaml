@@ -55,7 +55,7 @@ terms:
   trolley: [rollwagen, "*wagen", wagen, schubkarre, sackkarre, transportwagen, handhubwagen, rollbehaelter,
     rollcontainer, krankenbett, pflegebett, rollstuhl, trage, servierwagen, wäschewagen]
   seating: [stuhl, "*stuhl", stuehle, "*stuehle", hocker, "*hocker", sessel, "*sessel", sitzbank, "*sofa",
-    sofa, couch, "*couch", sitz, "*sitz", bank, sitzgruppe]
+    sofa, couch, "*couch", sitz, "*sitz", "*bank", sitzgruppe]
   fire_equipment: [feuerloescher, loescher, "*loescher", hydrant, wandhydrant, brandschutz, brandmelder,
     druckknopfmelder, loeschdecke, feuerwehrschlauch]
   table: [tisch, tische, "*tisch", "*tische", schreibtisch, werkbank, werktisch, theke, "*theke", tresen,

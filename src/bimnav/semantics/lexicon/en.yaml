@@ -97,7 +97,7 @@ terms:
     server cabinet, data cabinet, comms cabinet, network cabinet, x ray, x ray machine, mri, ct scanner,
     scanner, ultrasound, ventilator, infusion pump, patient monitor, incubator, microscope, spectrometer,
     analyser, analyzer, fume extractor, biosafety cabinet, safety cabinet, laminar flow cabinet,
-    dishwasher, glasswasher, cash machine, atm, ticket machine, air handling unit, ahu, fan coil unit,
+    dishwasher, glasswasher, glass washer, cash machine, atm, ticket machine, air handling unit, ahu, fan coil unit,
     dehumidifier, humidifier, pump, sump pump, booster pump, circulating pump, air purifier, projector, medical device]
   furniture: [furniture, furnishing, furnishings, piano, plant, plants, planter, pot plant, potted plant,
     pot, screen, partition screen, desk screen, room divider, coat stand, coat rack, hat stand, display stand,
@@ -129,7 +129,8 @@ terms:
     speed gate, entrance, exit]
   column: [column, columns, pillar, pier, post, posts, stanchion, pilaster]
   wall: [wall, walls, partition, partitions, basic wall, curtain wall, stacked wall, retaining wall, wall panel,
-    cladding, panel wall, parapet, glazed partition, stud wall, drywall, blockwork, brickwork, masonry]
+    cladding, panel wall, parapet, glazed partition, glazed screen, screen panel, wall tile, wall tiles,
+    wall lining, lining, skirting, skirting board, dado rail, stud wall, drywall, blockwork, brickwork, masonry]
   place: [zone, zones, area, areas, bay, bays, aisle, aisles, lane, lanes, route, walkway, corridor, room,
     space, region, parking, car park, parking bay, parking space, loading bay, plant room, yard, site,
     department, office, human resources, reception area, footprint, clearance, clearance zone,
@@ -146,7 +147,7 @@ terms:
     desk lamp, calculator, pen holder, book, books, binder, document tray, clipboard]
   slab: [slab, slabs, floor, floors, ceiling, ceilings, roof, roofs, foundation, footing, footings, plinth,
     covering, floor finish, screed, raised floor, suspended ceiling, ceiling tile, soffit, decking, deck,
-    paving, pad, ground slab, topping, finish]
+    paving, pad, ground slab, topping, finish, floor tile, floor tiles, tile, tiles, carpet, carpet tile, vinyl]
   window: [window, windows, skylight, rooflight, glazing, glazed, pane, vision panel, louvre, louver,
     curtain panel, storefront]
   virtual: [sink hole, sink cut out, bolt hole, core hole, cable hole, opening, void opening, reference plane, grid, level, room separator, area boundary, mass]
