@@ -97,7 +97,8 @@ def score(rows: list[BenchmarkName], ratings: Mapping[str, float] | None = None,
     >>> s["pairs"]["high>low"], s["medians"]["medium"]
     (1.0, 0.5)
     """
-    from bimnav.semantics.rules import _normalise, ifc_ancestors, match_family, taxonomy
+    from bimnav.semantics.rules import _match_family as match_family
+    from bimnav.semantics.rules import _normalise, ifc_ancestors, taxonomy
 
     fams = [r.family() for r in rows]
     ms_per_200 = ms_cold = None

@@ -297,6 +297,7 @@ class Unit:
     how: str  # exact, plural, compound, fuzzy
     written: str
     neg: bool = False
+    seg_end: int = -1  # the segment of its last token (a phrase may bridge a hyphen: "Ride-on")
 
     @property
     def kind(self) -> str:
@@ -326,7 +327,7 @@ def _units(tokens: Sequence[Token]) -> list[Unit]:
                     continue
                 hows = {x[1] for x in norm[i:i + length]}
                 out.append(Unit(entry, tokens[i].seg, "fuzzy" if "fuzzy" in hows else "exact",
-                                " ".join(t.word for t in tokens[i:i + length])))
+                                " ".join(t.word for t in tokens[i:i + length]), seg_end=tokens[i + length - 1].seg))
                 i += length
                 matched = True
                 break
@@ -414,16 +415,16 @@ def _conjunct_head(conj: list[Unit], withs: list[Unit], markers: list[Unit]) -> 
     return Head(head, cat, value, raised, negated)
 
 
-def _merge_soft(by_seg: dict[int, list[Unit]], soft: set[int]) -> dict[int, list[Unit]]:
-    """Soft segments (after a hyphen between words) joined to the one before when either names nothing
-    or the soft one starts with a word that belongs to the one before ("-free")."""
+def _merge_soft(by_seg: dict[int, list[Unit]], soft: set[int], bridged: set[int]) -> dict[int, list[Unit]]:
+    """Soft segments (after a hyphen between words) joined to the one before when either names nothing,
+    the soft one starts with a word that belongs to the one before ("-free") or a phrase bridges them."""
     out: dict[int, list[Unit]] = {}
     prev: int | None = None
     for seg in sorted(by_seg):
         units = by_seg[seg]
-        if prev is not None and seg in soft and (
+        if prev is not None and (seg in bridged or seg in soft and (
                 not any(_is_noun(u) for u in out[prev]) or not any(_is_noun(u) for u in units)
-                or units[0].kind == "negafter"):
+                or units[0].kind == "negafter")):
             out[prev].extend(units)
             continue
         out[seg] = list(units)
@@ -446,10 +447,13 @@ def read_text(text: str, *, first_clause: bool = True) -> Reading:
     units = _units(tokens)
     tax = taxonomy()
     soft_segs = {t.seg for t in tokens if t.soft}
+    bridged = {s for u in units if u.seg_end > u.seg for s in range(u.seg + 1, u.seg_end + 1)}
     by_seg: dict[int, list[Unit]] = {}
     for u in units:
         by_seg.setdefault(u.seg, []).append(u)
-    by_seg = _merge_soft(by_seg, soft_segs)
+    for seg in bridged:
+        by_seg.setdefault(seg, [])
+    by_seg = _merge_soft(by_seg, soft_segs, bridged)
     parsed: list[tuple[list[list[Unit]], list[Unit]]] = []
     markers: list[Unit] = []
     hazards: list[tuple[Category, Unit, bool]] = []
@@ -611,7 +615,29 @@ def _pset_rules(family: Family, category: Category | None, value: float) -> tupl
     return value, note
 
 
+_MEMO: dict[int, tuple[Family, tuple[Any, ...], RuleMatch]] = {}
+_MEMO_MAX = 4096
+
+
+def _fingerprint(f: Family) -> tuple[Any, ...]:
+    return (f.key, f.ifc_class, len(f.names), len(f.descriptions), len(f.properties), len(f.classes),
+            len(f.object_types), len(f.predefined_types), len(f.classification))
+
+
 def match_family(family: Family) -> RuleMatch:
+    """The rules' verdict on ``family``, remembered for the same (unchanged) record: ``assess`` asks
+    twice, once for the rating and once for the floor."""
+    hit = _MEMO.get(id(family))
+    if hit is not None and hit[0] is family and hit[1] == _fingerprint(family):
+        return hit[2]
+    m = _match_family(family)
+    if len(_MEMO) >= _MEMO_MAX:
+        _MEMO.clear()
+    _MEMO[id(family)] = (family, _fingerprint(family), m)
+    return m
+
+
+def _match_family(family: Family) -> RuleMatch:
     """The rules' category, value, hazard floor, evidence and interval for one family.
 
     >>> from bimnav.scene import Family

@@ -6,7 +6,7 @@ lang: de
 head: last
 
 terms:
-  welding: [schweissgeraet, schweissanlage, schweissbrenner, "schweiss*", "*schweissgeraet", schneidbrenner,
+  welding: [plasmaschneider, schweissgeraet, schweissanlage, schweissbrenner, "schweiss*", "*schweissgeraet", schneidbrenner,
     loetstation, brenner schneidgeraet]
   power_tool: [schleifmaschine, "schleif*", "*schleifer", "*schleifmaschine", flex, trennschleifer,
     winkelschleifer, "*saege", "saege*", saege, kreissaege, kettensaege, bandsaege, stichsaege, bohrmaschine,

@@ -12,7 +12,7 @@ terms:
     generatore, gruppo elettrogeno, nastro trasportatore, trasportatore, frantoio, compattatore, piastra
     vibrante, pressa, presse, piegatrice, tornio, fresatrice, centro di lavoro, cesoia, taglierina,
     lavasciuga, spazzatrice, pompa, motore, turbina, pressa per balle, idropulitrice]
-  vehicle: [carrello elevatore, carrelli elevatori, muletto, muletti, sollevatore telescopico, commissionatore,
+  vehicle: [carrello commissionatore, commissionatore, carrello elevatore, carrelli elevatori, muletto, muletti, sollevatore telescopico, commissionatore,
     trattore, camion, autocarro, veicolo, veicoli, auto, automobile, furgone, escavatore, miniescavatore,
     pala gommata, ruspa, bulldozer, dumper, gru, gru a torre, carroponte, paranco, piattaforma aerea,
     piattaforma elevabile, ascensore, montacarichi, scala mobile, tappeto mobile, monopattino elettrico,
