@@ -261,3 +261,18 @@ def test_assess_benchmark_cli(capsys, tmp_path):
     assert err.count("\n") == 1 and "tier 'dangerous'" in err
     assert main(["assess"]) == 2
     assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_assess_cli_reads_context_with_the_rules(capsys):
+    from pathlib import Path
+
+    import bimnav
+
+    corridor = Path(bimnav.__file__).parent / "examples" / "corridor.json"
+    assert main(["assess", str(corridor), "--context", "grinder in use; crane operating", "--json"]) == 0
+    cap = capsys.readouterr()
+    rows = {r["family"]: r for r in __import__("json").loads(cap.out)}
+    assert rows["Grinder"]["danger"] == 1.0 and "context 'grinder in use'" in rows["Grinder"]["reason"]
+    assert rows["Grinder"]["low"] <= 1.0 == rows["Grinder"]["high"] and rows["Grinder"]["evidence"] == "exact"
+    assert rows["Chair-Breuer"]["danger"] == 0.5
+    assert "'crane operating' named no family" in cap.err
