@@ -40,7 +40,9 @@ def run(args: argparse.Namespace) -> int:
     scenario: dict[str, dict[str, object]] = {"robot": {"radius_m": mission["robot_radius"]}}
     if config.floor.storey is None:
         scenario["floor"] = {"storey": mission["storey"]}
-    if config.danger.context is None and mission.get("context"):
+    # the scenario's site notes are the prompt the paper gave GPT: they go to the LLM assessors;
+    # the rules rate the names as the paper's table lists them (pass --context to apply notes)
+    if config.danger.context is None and mission.get("context") and config.danger.assessor != "rules":
         scenario["danger"] = {"context": mission["context"]}
     config = config.with_(**scenario)
     floor = prepare(args, config, say)
