@@ -7,15 +7,28 @@ Geometry is always in world metres, x right, y up, z up. An object carries eithe
 * a triangle ``mesh`` (vertices ``(N, 3)`` float64, faces ``(M, 3)`` int64) — what IFC and mesh
   files give; the floor plan projects the part of it inside the robot's height band.
 
-The ``role`` says what the floor plan does with an object:
+The ``role`` says what the floor plan does with an object; :data:`ROLE_POLICY` is the one
+table every reader takes it from (the floor plan: what blocks and what is floor or passage;
+:mod:`bimnav.fields.emitters`: what repels; :meth:`Scene.families`: what is assessed; the
+figures: how it is drawn):
 
-``obstacle``   blocks the robot where it lies inside the height band
-``door``       passable unless its state is ``closed`` (then an obstacle)
-``window``     never a passage; blocks where its body lies inside the band (low sills, glazing)
-``stair``      an obstacle for a ground robot (stairs, ramps), marked as such
-``space``      walkable floor area (IfcSpace, JSON ``floor`` polygons)
-``slab``       floor area used where a storey has no spaces
-``ignore``     kept for identity (and the danger table) but never rasterised
+================  ======  =====  ========  ========  ===============================================
+role              blocks  emits  assessed  passable  what
+================  ======  =====  ========  ========  ===============================================
+``obstacle``      yes     yes    yes       no        any physical element inside the height band
+``door``          closed  closed yes       open      passable unless its state is ``closed``
+``window``        yes     yes    yes       no        never a passage; drawn as a window
+``curtain_wall``  yes     yes    yes       no        glazed walls and their panels; drawn as a window
+``railing``       yes     yes    yes       no        railings, balustrades (fall edges)
+``stair``         yes     yes    yes       no        stairs, ramps: their whole plan, for a ground robot
+``covering``      yes     yes    yes       no        ceilings, cladding: where their body is in the band
+``roof``          yes     yes    yes       no        roofs: where they come down into the band (headroom)
+``space``         no      no     no        floor     walkable floor area (IfcSpace, JSON ``floor``)
+``slab``          no      no     no        floor     floor where a storey has no spaces; floor support
+``opening``       no      no     no        passage   an unfilled opening in a wall at floor level
+``void``          no      no     no        no floor  a hole in the floor (slab opening, stair well)
+``ignore``        no      no     no        no        kept for identity only (floor finishes, ...)
+================  ======  =====  ========  ========  ===============================================
 """
 
 from __future__ import annotations
@@ -26,8 +39,59 @@ from typing import Any, Literal
 
 import numpy as np
 
-Role = Literal["obstacle", "door", "window", "stair", "space", "slab", "ignore"]
-ROLES: tuple[str, ...] = ("obstacle", "door", "window", "stair", "space", "slab", "ignore")
+Role = Literal["obstacle", "door", "window", "curtain_wall", "railing", "stair", "covering", "roof",
+               "space", "slab", "opening", "void", "ignore"]
+
+
+@dataclass(frozen=True)
+class RolePolicy:
+    """What the floor plan, the fields, the danger table and the figures do with a role.
+
+    ``blocks``: an obstacle where its body lies inside the robot's height band (doors: when
+    closed). ``emits``: its cells repel (open doors never do). ``assessed``: its family goes to
+    the danger assessors (every emitter is assessed). ``passable``: ``"floor"`` (walkable area),
+    ``"passage"`` (joins floor areas: open doors, unfilled openings), ``"void"`` (removes floor)
+    or ``""``. ``draw``: how figures show it (``"class"``, ``"door"``, ``"window"``, ``"stair"``,
+    ``"none"``).
+    """
+
+    blocks: bool
+    emits: bool
+    assessed: bool
+    passable: str = ""
+    draw: str = "class"
+
+
+#: The one role table (see the module notes).
+ROLE_POLICY: dict[str, RolePolicy] = {
+    "obstacle": RolePolicy(True, True, True),
+    "door": RolePolicy(False, True, True, "passage", "door"),
+    "window": RolePolicy(True, True, True, "", "window"),
+    "curtain_wall": RolePolicy(True, True, True, "", "window"),
+    "railing": RolePolicy(True, True, True),
+    "stair": RolePolicy(True, True, True, "", "stair"),
+    "covering": RolePolicy(True, True, True),
+    "roof": RolePolicy(True, True, True),
+    "space": RolePolicy(False, False, False, "floor", "none"),
+    "slab": RolePolicy(False, False, False, "floor", "none"),
+    "opening": RolePolicy(False, False, False, "passage", "none"),
+    "void": RolePolicy(False, False, False, "void", "none"),
+    "ignore": RolePolicy(False, False, False, "", "none"),
+}
+ROLES: tuple[str, ...] = tuple(ROLE_POLICY)
+
+
+def roles_where(**flags: object) -> tuple[str, ...]:
+    """The roles whose policy has every given attribute value.
+
+    Examples
+    --------
+    >>> roles_where(passable="floor")
+    ('space', 'slab')
+    >>> "window" in roles_where(emits=True) and "ignore" not in roles_where(assessed=True)
+    True
+    """
+    return tuple(r for r, p in ROLE_POLICY.items() if all(getattr(p, k) == v for k, v in flags.items()))
 
 
 @dataclass
@@ -140,6 +204,10 @@ class Family:
         }
 
 
+def _is_common(key: str) -> bool:
+    return key.startswith("Pset_") and key.split(".", 1)[0].endswith("Common")
+
+
 @dataclass
 class Scene:
     """A loaded model: objects, storeys and where it came from.
@@ -172,8 +240,15 @@ class Scene:
         return [o for o in self.objects if o.storey == name]
 
     def families(self, objects: list[SceneObject] | None = None,
-                 roles: tuple[str, ...] = ("obstacle", "door", "stair")) -> list[Family]:
-        """Group ``objects`` (default: all) with a role in ``roles`` by family key, in first-seen order."""
+                 roles: tuple[str, ...] | None = None) -> list[Family]:
+        """Group ``objects`` (default: all) with a role in ``roles`` (default: the roles
+        :data:`ROLE_POLICY` marks ``assessed``) by family key, in first-seen order.
+
+        A family's ``properties`` list the ``Pset_*Common`` values first (the standard ones),
+        then the rest, first member first; ``classes`` holds every IFC class among its members.
+        """
+        if roles is None:
+            roles = roles_where(assessed=True)
         groups: OrderedDict[str, list[SceneObject]] = OrderedDict()
         for o in self.objects if objects is None else objects:
             if o.role in roles:
@@ -183,9 +258,11 @@ class Scene:
             names = list(dict.fromkeys(o.name for o in objs if o.name))
             descs = list(dict.fromkeys(o.description for o in objs if o.description))
             props: dict[str, Any] = {}
-            for o in objs:
-                for k, v in o.properties.items():
-                    props.setdefault(k, v)
+            for common in (True, False):
+                for o in objs:
+                    for k, v in o.properties.items():
+                        if _is_common(k) == common:
+                            props.setdefault(k, v)
             classes = [o.ifc_class for o in objs if o.ifc_class]
             dangers = [o.danger for o in objs if o.danger is not None]
             # the majority class; ties go to the alphabetically first, never to hash order

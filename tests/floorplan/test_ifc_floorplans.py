@@ -266,8 +266,12 @@ def test_cli_floorplan_writes_picture_grid_and_objects(shared_ifc, tmp_path, cap
     reference = floorplan(scenes("samplehouse"), door_states={"Doors_IntSgl:810x2110mm:285996": "closed"})
     np.testing.assert_array_equal(walkable, reference.walkable)
     np.testing.assert_array_equal(labels, reference.labels)
-    table = json.loads((out / "objects.json").read_text(encoding="utf-8"))
+    document = json.loads((out / "objects.json").read_text(encoding="utf-8"))
+    table = document["objects"]
     assert len(table) == len(scenes("samplehouse").objects)
+    audit = document["audit"]
+    assert audit["passage"] == {"IfcDoor": 2} and audit["block"]["IfcFurniture"] == 14
+    assert "blocks: " in stdout and "passages: 2 IfcDoor" in stdout
     keys = {"id", "global_id", "ifc_class", "family", "name", "description", "storey", "role"}
     assert all(keys <= set(row) for row in table)
     states = {row["name"]: row["state"] for row in table if row["role"] == "door"}

@@ -55,7 +55,9 @@ def test_objects_match_the_file(scenes, shared_ifc, key):
         assert o.ifc_class == element.is_a()
         assert o.name == (element.Name or "")
         assert o.mesh is not None and o.mesh.vertices.shape[1] == 3 and len(o.mesh.faces)
-        assert not element.is_a("IfcOpeningElement") and not element.is_a("IfcSite")
+        assert not element.is_a("IfcSite")
+        # openings are objects only when unfilled: in a slab (a void) or through a wall (a passage)
+        assert not element.is_a("IfcOpeningElement") or (o.role in ("void", "opening") and not element.HasFillings)
     json.dumps([o.summary() for o in scene.objects])
     json.dumps([o.properties for o in scene.objects], allow_nan=False)
 
@@ -65,19 +67,20 @@ def test_roles_by_class(scenes):
     by_class = {}
     for o in duplex.objects:
         by_class.setdefault(o.ifc_class, set()).add(o.role)
-    assert by_class["IfcCovering"] == {"ignore"}
+    assert by_class["IfcCovering"] == {"covering"}  # ceilings: they block where they hang into the band
     assert by_class["IfcStairFlight"] == {"stair"}
     assert by_class["IfcDoor"] == {"door"} and by_class["IfcWindow"] == {"window"}
     assert by_class["IfcFurnishingElement"] == {"obstacle"}
     assert by_class["IfcWallStandardCase"] == {"obstacle"}
     assert all("stair" in o.tags for o in duplex.objects if o.role == "stair")
     sample = scenes("samplehouse")
-    assert {o.role for o in sample.objects if o.ifc_class == "IfcRoof"} == {"ignore"}
+    assert {o.role for o in sample.objects if o.ifc_class == "IfcRoof"} == {"roof"}
     assert {o.role for o in sample.objects if o.ifc_class == "IfcSlab"} == {"slab"}
     fzk = scenes("fzk")
     assert [o.role for o in fzk.objects if o.ifc_class == "IfcStair"] == ["stair"]
-    # FZK's two pitched roof slabs are PredefinedType ROOF: not floor
-    assert sorted(o.role for o in fzk.objects if o.ifc_class == "IfcSlab") == ["ignore", "ignore", "slab", "slab"]
+    # FZK's two pitched roof slabs are PredefinedType ROOF: not floor, but headroom
+    assert sorted(o.role for o in fzk.objects if o.ifc_class == "IfcSlab") == ["roof", "roof", "slab", "slab"]
+    assert [o.role for o in fzk.objects if o.ifc_class == "IfcOpeningElement"] == ["void"]  # the stair well
 
 
 def test_millimetre_model_is_in_metres(scenes, shared_ifc):

@@ -78,6 +78,9 @@ def add_model_options(p: argparse.ArgumentParser) -> None:
             help=f"top of the robot's height band above the floor, m (default {DEFAULTS.robot.height_m})")
     setting(g, "--floor-clearance", type=float, section="robot", name="floor_clearance_m",
             help=f"bottom of the height band above the floor, m (default {DEFAULTS.robot.floor_clearance_m})")
+    setting(g, "--step-height", type=float, section="robot", name="step_height_m",
+            help=f"highest sill or step the robot drives over, m: an opening without a door whose bottom is "
+                 f"this low is a passage (default {DEFAULTS.robot.step_height_m})")
     setting(g, "--door", action="append", type=parse_door, metavar="NAME=open|closed", section="floor",
             name="doors", help="door state by GlobalId, name or family ('*' for all); repeatable")
     setting(g, "--no-cache", action="store_const", const=False, dest="cache", section="floor", name="cache",

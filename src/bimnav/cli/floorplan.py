@@ -1,4 +1,11 @@
-"""``bimnav floorplan``: a storey of a model as floorplan.png, floorplan.npz and objects.json."""
+"""``bimnav floorplan``: a storey of a model as floorplan.png, floorplan.npz and objects.json.
+
+``objects.json`` is ``{"objects": [...], "audit": {...}}``: one record per object (identity,
+role, door state, cells) and the floor plan's audit — counts by IFC class of the elements that
+``block``, ``repel``, open a ``passage``, are ``floor``, are ``not_floor`` (voids, stair wells)
+and were ``skipped`` (by reason), see :func:`bimnav.floorplan.build.floor_audit`. The command
+prints the audit in short.
+"""
 
 from __future__ import annotations
 
@@ -51,9 +58,31 @@ def write_floorplan(out: str | Path, scene: Scene, grid: Grid, title: str) -> di
                             resolution=np.float64(grid.resolution), origin=np.asarray(grid.origin, dtype=np.float64),
                             storey=np.str_(grid.storey or ""), floor_z=np.float64(grid.metadata.get("floor_z", 0.0)),
                             band=np.asarray(grid.metadata.get("band", [np.nan, np.nan]), dtype=np.float64))
-    objects = write_json(folder / "objects.json", object_table(scene, grid))
+    objects = write_json(folder / "objects.json", {"objects": object_table(scene, grid),
+                                                   "audit": grid.metadata.get("audit", {})})
     png = save(floorplan_figure(grid, title), folder / "floorplan.png")
     return {"png": png, "npz": npz, "objects": objects}
+
+
+def _counts(counts: dict[str, int]) -> str:
+    return ", ".join(f"{n} {c}" for c, n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))) or "none"
+
+
+def audit_lines(audit: dict[str, Any]) -> list[str]:
+    """The audit as short lines: what blocks, repels, opens a passage, is not floor, was skipped.
+
+    Examples
+    --------
+    >>> audit_lines({"block": {"IfcWall": 4}, "repel": {"IfcWall": 4}, "passage": {"IfcDoor": 1},
+    ...              "not_floor": {}, "skipped": {"outside the height band": {"IfcBeam": 2}}})[0]
+    'blocks: 4 IfcWall'
+    """
+    lines = [f"{label}: {_counts(audit.get(key, {}))}"
+             for key, label in (("block", "blocks"), ("repel", "repels"), ("passage", "passages"),
+                                ("not_floor", "not floor"))]
+    for why, counts in audit.get("skipped", {}).items():
+        lines.append(f"skipped ({why}): {_counts(counts)}")
+    return lines
 
 
 def run(args: argparse.Namespace) -> int:
@@ -72,5 +101,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"{where}: {rows} x {cols} cells at {grid.resolution:g} m, "
           f"{int(grid.walkable.sum()) * grid.resolution ** 2:.1f} m² walkable, "
           f"{len(grid.metadata.get('blocking_ids', []))} obstacles")
+    for line in audit_lines(grid.metadata.get("audit", {})):
+        print("  " + line)
     print("wrote " + ", ".join(str(p) for p in files.values()))
     return 0

@@ -7,8 +7,10 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..grid import Grid
+from ..scene import roles_where
 
-EMITTING_ROLES = ("obstacle", "stair", "door")
+#: Roles whose cells repel: read from :data:`bimnav.scene.ROLE_POLICY` (open doors never do).
+EMITTING_ROLES: tuple[str, ...] = roles_where(emits=True)
 
 
 BOUNDARY_FAMILY = "Floor boundary"

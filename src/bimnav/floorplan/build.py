@@ -1,15 +1,25 @@
 """Scene + storey + robot height band -> :class:`~bimnav.grid.Grid`.
 
-What goes where:
+What goes where (which role does what is :data:`bimnav.scene.ROLE_POLICY`):
 
-* **floor area** — the storey's spaces (or its slabs where it has no space), plus the passage
-  of every open door: the footprint of the opening the door fills (IFC) or the door's own
-  footprint. Spaces stop at wall faces, so the door passage is what joins two rooms.
-* **obstacles** — every obstacle, stair, window and closed door whose geometry lies inside the
-  band ``floor + clearance .. floor + height``: the storey's own objects, objects without a
-  storey, and objects of other storeys that reach into the band (a stair from the floor below,
-  a double-height wall). A closed door blocks its whole opening.
+* **floor area** — the storey's spaces (or its slabs where it has no space), cut to the slabs
+  that carry them, plus the passage of every open door (the footprint of the opening the door
+  fills, or the door's own footprint) and of every unfilled opening whose bottom is at most
+  ``band.step_height`` above the floor. Spaces stop at wall faces, so passages join rooms.
+  Whether a passage is wide enough for the robot is decided by the configuration space
+  (:func:`bimnav.floorplan.configuration_space`), as for doors.
+* **not floor** — voids: openings in slabs near the floor, the plan of stairs coming up from
+  the storey below (the stair well), spaces whose floor is not at this level. Their cells are
+  unlabelled and not walkable; a start or goal there is "not floor".
+* **obstacles** — every element whose role blocks (obstacles, stairs, windows, curtain walls,
+  railings, coverings, roofs) and every closed door, where its geometry lies inside the band
+  ``floor + clearance .. floor + height``: the storey's own objects, objects without a storey,
+  and objects of other storeys that reach into the band (a stair from the floor below, a
+  double-height wall, a sloping roof, a low ceiling or duct: headroom). Roofs and coverings at
+  or under the floor (a roof terrace's slab) do not block. A closed door blocks its whole opening.
 * **labels** — the object in each occupied cell; open doors label their passage but stay walkable.
+* **audit** — ``metadata["audit"]``: counts by class of what blocks, repels, opens a passage,
+  is not floor, and what was skipped and why (:func:`floor_audit`).
 """
 
 from __future__ import annotations
@@ -22,13 +32,21 @@ import shapely
 
 from ..errors import InputError, StoreyError
 from ..grid import NO_OBJECT, Grid
-from ..scene import Scene, SceneObject
+from ..scene import ROLE_POLICY, Scene, SceneObject, roles_where
 from ..geometry.rasterize import MAX_CELLS, grid_frame, rasterize
 from .storey import floor_height, select_storey
 
-BLOCKING_ROLES = ("obstacle", "stair", "window")
-AREA_ROLES = ("space", "slab")
+#: Roles that block where their body is inside the band (from :data:`bimnav.scene.ROLE_POLICY`).
+BLOCKING_ROLES: tuple[str, ...] = roles_where(blocks=True)
+#: Roles that are floor area.
+AREA_ROLES: tuple[str, ...] = roles_where(passable="floor")
+#: Roofs and ceilings hang over the floor: they block where their underside is inside the band
+#: (:func:`underside_footprint`), so a flat roof that is a roof storey's floor does not.
+OVERHEAD_ROLES = ("roof",)
+OVERHEAD_COVERINGS = ("CEILING", "ROOFING")
 DOOR_STATES = ("open", "closed")
+#: Default height of a sill or step the robot drives over, metres.
+DEFAULT_STEP_HEIGHT = 0.03
 
 
 @dataclass(frozen=True)
@@ -40,19 +58,27 @@ class Band:
 
     Examples
     --------
+    ``step_height`` is the highest sill or step the robot drives over: an unfilled opening in a
+    wall is a passage when its bottom is at most this far above the floor.
+
     >>> Band(height=1.0, clearance=0.05).absolute(3.1)
     (3.15, 4.1)
     """
 
     height: float = 1.0
     clearance: float = 0.05
+    step_height: float = DEFAULT_STEP_HEIGHT
 
     def __post_init__(self) -> None:
-        if not (np.isfinite(self.height) and np.isfinite(self.clearance)):
-            raise InputError(f"robot height band must be finite numbers, got {self.height!r}, {self.clearance!r}")
+        if not (np.isfinite(self.height) and np.isfinite(self.clearance) and np.isfinite(self.step_height)):
+            raise InputError(f"robot height band must be finite numbers, got {self.height!r}, {self.clearance!r}, "
+                             f"{self.step_height!r}")
         if self.clearance < 0 or self.height <= self.clearance:
             raise InputError(f"robot height {self.height} m must be above the floor clearance {self.clearance} m (>= 0)",
                              "e.g. --robot-height 1.0 --floor-clearance 0.05")
+        if not 0 <= self.step_height < self.height:
+            raise InputError(f"step height {self.step_height} m must be >= 0 and below the robot height {self.height} m",
+                             "e.g. --step-height 0.03")
 
     def absolute(self, floor_z: float) -> tuple[float, float]:
         return round(floor_z + self.clearance, 9), round(floor_z + self.height, 9)
@@ -111,6 +137,10 @@ def _band_footprints(objects: list[SceneObject], z_lo: float, z_hi: float, use_c
 
     out: list = [None] * len(objects)
     with_mesh = [i for i, o in enumerate(objects) if o.mesh is not None and _overlaps(o.mesh.z_range, z_lo, z_hi)]
+    overhead = [i for i in with_mesh if _overhead(objects[i])]
+    for i in overhead:
+        out[i] = underside_footprint(objects[i].mesh, z_lo, z_hi)
+    with_mesh = [i for i in with_mesh if i not in set(overhead)]
     if with_mesh:
         cut = lambda mesh: band_footprint(mesh, z_lo, z_hi)  # noqa: E731
         meshes = [objects[i].mesh for i in with_mesh]
@@ -126,6 +156,52 @@ def _band_footprints(objects: list[SceneObject], z_lo: float, z_hi: float, use_c
         if o.mesh is None:
             out[i] = _band_footprint(o, z_lo, z_hi)
     return out
+
+
+def _overhead(obj: SceneObject) -> bool:
+    return obj.role in OVERHEAD_ROLES or (obj.role == "covering" and obj.predefined_type in OVERHEAD_COVERINGS)
+
+
+def underside_footprint(mesh, z_lo: float, z_hi: float):
+    """The plan of the downward-facing part of a mesh whose height lies in ``z_lo .. z_hi``:
+    where a roof or ceiling (flat or sloped) comes down into the robot's band. None if nowhere.
+
+    Examples
+    --------
+    >>> import trimesh
+    >>> from bimnav.scene import Mesh
+    >>> slab = trimesh.creation.box(extents=(2, 1, 0.2), transform=trimesh.transformations.translation_matrix((0, 0, 0.9)))
+    >>> round(underside_footprint(Mesh(slab.vertices, slab.faces), 0.05, 1.0).area, 6)  # underside at 0.8 m
+    2.0
+    >>> underside_footprint(Mesh(slab.vertices, slab.faces), 0.85, 2.0) is None  # the robot stands on it
+    True
+    """
+    import trimesh
+
+    v = np.asarray(mesh.vertices, dtype=float)
+    f = np.asarray(mesh.faces, dtype=np.int64).reshape(-1, 3)
+    if not len(f):
+        return None
+    tri = v[f]
+    normal_z = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])[:, 2]
+    f = f[normal_z < -1e-12]
+    if not len(f):
+        return None
+    if v[f][:, :, 2].min() < z_lo:
+        v, f = trimesh.intersections.slice_faces_plane(v, f, plane_normal=[0.0, 0.0, 1.0], plane_origin=[0, 0, z_lo])[:2]
+    if len(f) and np.asarray(v)[np.asarray(f)][:, :, 2].max() > z_hi:
+        v, f = trimesh.intersections.slice_faces_plane(v, f, plane_normal=[0.0, 0.0, -1.0], plane_origin=[0, 0, z_hi])[:2]
+    f = np.asarray(f, dtype=np.int64).reshape(-1, 3)
+    if not len(f):
+        return None
+    rings = np.asarray(v, dtype=float)[f][:, :, :2]
+    rings = np.concatenate([rings, rings[:, :1]], axis=1)
+    polys = shapely.polygons(rings)
+    polys = polys[shapely.area(polys) > 1e-9]
+    if not len(polys):
+        return None
+    geom = shapely.make_valid(shapely.union_all(polys))
+    return None if shapely.is_empty(geom) or geom.area <= 1e-9 else geom
 
 
 def _overlaps(z_range: tuple[float, float], z_lo: float, z_hi: float) -> bool:
@@ -271,7 +347,16 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
     floor_z = floor_height(scene, chosen)
     z_lo, z_hi = band.absolute(floor_z)
 
-    spaces = [o for o in objects if o.role == "space"]
+    skipped: list[tuple[SceneObject, str]] = []
+    spaces = []
+    for o in objects:
+        if o.role != "space":
+            continue
+        zr = _mesh_z_range(o)
+        if zr is not None and not (floor_z - SUPPORT_BELOW <= zr[0] <= floor_z + SUPPORT_ABOVE):
+            skipped.append((o, "space without floor at this level"))
+        else:
+            spaces.append(o)
     areas = spaces or [o for o in objects if o.role == "slab"]
     area_geoms = [g for g in (plan_area(o) for o in areas) if _valid(g)]
     if not area_geoms:
@@ -283,39 +368,65 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
     if spaces:
         area_geoms, area_source = _on_supporting_slabs(scene, area_geoms, floor_z)
 
+    extra = max(resolution, 0.05)
     doors = [o for o in objects if o.role == "door"]
     open_doors: list[tuple[SceneObject, object]] = []
     closed_ids: list[int] = []
     for o in doors:
         if door_state(o, door_states) == "open":
-            geom = _door_passage(o, z_lo, z_hi, extra=max(resolution, 0.05))
+            geom = _door_passage(o, z_lo, z_hi, extra=extra)
             if _valid(geom):
                 open_doors.append((o, geom))
         else:
             closed_ids.append(o.id)
+    passages: list[tuple[SceneObject, object]] = []
+    for o in objects:
+        if o.role != "opening" or not _valid(o.footprint):
+            continue
+        bottom = o.z_range[0] if o.z_range is not None else floor_z
+        if bottom <= floor_z + band.step_height + 1e-6:
+            passages.append((o, widen_through_wall(o.footprint, extra)))
+        else:
+            skipped.append((o, "opening sill above the step height"))
+
+    voids = _voids(scene, storey_name, floor_z, z_lo)
 
     candidates = [o for o in _candidates(scene, storey_name, z_lo, z_hi)
                   if o.role in BLOCKING_ROLES or (o.role == "door" and o.id in closed_ids)]
     if progress:
         progress(f"cutting {len(candidates)} objects at {z_lo:.2f}..{z_hi:.2f} m")
     cut = _band_footprints(candidates, z_lo, z_hi, use_cache=scene.metadata.get("cache", True))
+    climbable = {}  # host GlobalId -> the passages through it (a low sill is driven over)
+    for o, geom in passages:
+        host = o.properties.get("Host.GlobalId")
+        if host:
+            climbable.setdefault(host, []).append(geom)
     blocking: list[tuple[SceneObject, object]] = []
     for o, geom in zip(candidates, cut, strict=True):
         if o.role == "stair" and _valid(geom):
             geom = plan_area(o)  # a ground robot neither climbs a stair nor drives under it
         if o.role == "door" and o.mesh is not None and _valid(o.footprint):
             geom = shapely.union(geom, o.footprint) if _valid(geom) else o.footprint  # the whole opening
-        if _valid(geom):
+        if _valid(geom) and o.global_id in climbable:
+            geom = shapely.difference(geom, shapely.union_all(climbable[o.global_id]))
+        if _valid(geom) and shapely.area(geom) > 0:
             blocking.append((o, geom))
+        elif o.storey == storey_name or o.storey is None:
+            skipped.append((o, "outside the height band"))
 
-    area = shapely.union_all(area_geoms + [g for _, g in open_doors])
+    area = shapely.union_all(area_geoms + [g for _, g in open_doors] + [g for _, g in passages])
+    if voids:
+        holes = shapely.union_all([g for _, g in voids])
+        area = shapely.difference(area, holes)
+        if shapely.is_empty(area):
+            raise StoreyError(f"storey {storey_name!r} is all void (openings, stair wells)", "choose another storey")
     origin, shape = grid_frame(area.bounds, resolution, margin, max_cells)
     if progress:
         progress(f"rasterising {len(blocking)} obstacles on a {shape[0]} x {shape[1]} grid at {resolution} m")
     floor = rasterize(area, origin, shape, resolution)
     labels = np.full(shape, NO_OBJECT, dtype=np.int32)
-    for o, geom in open_doors:
-        labels[rasterize(geom, origin, shape, resolution)] = o.id
+    for o, geom in [*open_doors, *passages]:
+        labels[rasterize(geom, origin, shape, resolution) & floor] = o.id
     occupied = np.zeros(shape, dtype=bool)
     for o, geom in blocking:
         cells = rasterize(geom, origin, shape, resolution, all_touched=True)
@@ -326,12 +437,81 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
         raise StoreyError("the floor plan has no walkable cell left after placing obstacles",
                           "check the robot height band and the resolution")
     blocking_ids = sorted({o.id for o, _ in blocking})
+    metadata = {"floor_z": floor_z, "band": [z_lo, z_hi], "step_height": band.step_height,
+                "floor_area_from": area_source,
+                "blocking_ids": blocking_ids,
+                "door_ids": [o.id for o in doors],
+                "open_door_ids": [o.id for o, _ in open_doors],
+                "closed_door_ids": closed_ids,
+                "opening_ids": [o.id for o, _ in passages],
+                "void_ids": [o.id for o, _ in voids],
+                "stair_ids": [i for i in blocking_ids if scene.objects[i].role == "stair"],
+                "window_ids": [i for i in blocking_ids if ROLE_POLICY[scene.objects[i].role].draw == "window"]}
+    metadata["audit"] = floor_audit(scene, storey_name, blocking, [*open_doors, *passages], voids, skipped, areas)
     return Grid(resolution=resolution, origin=origin, walkable=walkable, labels=labels,
-                objects=scene.objects, storey=storey_name,
-                metadata={"floor_z": floor_z, "band": [z_lo, z_hi], "floor_area_from": area_source,
-                          "blocking_ids": blocking_ids,
-                          "door_ids": [o.id for o in doors],
-                          "open_door_ids": [o.id for o, _ in open_doors],
-                          "closed_door_ids": closed_ids,
-                          "stair_ids": [i for i in blocking_ids if scene.objects[i].role == "stair"],
-                          "window_ids": [i for i in blocking_ids if scene.objects[i].role == "window"]})
+                objects=scene.objects, storey=storey_name, metadata=metadata)
+
+
+def _voids(scene: Scene, storey_name: str | None, floor_z: float, z_lo: float) -> list[tuple[SceneObject, object]]:
+    """Holes in this floor: slab openings near the floor level (any storey's slab) and the plan
+    of stairs that come up from below and end under the band (the stair well)."""
+    out = []
+    for o in scene.objects:
+        zr = _mesh_z_range(o)
+        if zr is None:
+            continue
+        near_floor = zr[1] >= floor_z - SUPPORT_BELOW and zr[0] <= floor_z + SUPPORT_ABOVE
+        from_below = zr[0] < floor_z - SUPPORT_BELOW and floor_z - SUPPORT_BELOW <= zr[1] < z_lo
+        if o.role == "void" and near_floor and _valid(o.footprint):
+            out.append((o, o.footprint))
+        elif o.role == "stair" and o.storey != storey_name and from_below:
+            geom = plan_area(o)
+            if _valid(geom):
+                out.append((o, geom))
+    return out
+
+
+def _count(objects) -> dict[str, int]:
+    counts: dict[str, int] = {}
+    for o in objects:
+        key = o.ifc_class or o.role
+        counts[key] = counts.get(key, 0) + 1
+    return dict(sorted(counts.items()))
+
+
+def floor_audit(scene: Scene, storey_name: str | None, blocking: list, passages: list, voids: list,
+                skipped: list[tuple[SceneObject, str]], areas: list[SceneObject]) -> dict:
+    """What the floor plan made of the model: counts by class (or role) of the elements that
+    ``block``, ``repel`` (blocking ones whose role emits), open a ``passage``, are floor
+    (``floor``), take floor away (``not_floor``), and were ``skipped`` (by reason); plus the
+    load-health counts of elements that gave no geometry."""
+    used = {o.id for o, _ in blocking} | {o.id for o, _ in passages} | {o.id for o, _ in voids}
+    used |= {o.id for o in areas} | {o.id for o, _ in skipped}
+    reasons: dict[str, list[SceneObject]] = {}
+    for o, why in skipped:
+        reasons.setdefault(why, []).append(o)
+    for o in scene.on_storey(storey_name):
+        if o.id in used:
+            continue
+        if o.role == "ignore":
+            reasons.setdefault("kept for identity only (role ignore)", []).append(o)
+        elif o.role == "door":
+            reasons.setdefault("door without a passage", []).append(o)
+        elif o.role in AREA_ROLES:
+            reasons.setdefault("not used as floor (spaces give the floor)", []).append(o)
+        else:
+            reasons.setdefault("not used on this floor", []).append(o)
+    audit = {
+        "block": _count(o for o, _ in blocking),
+        "repel": _count(o for o, _ in blocking if ROLE_POLICY[o.role].emits),
+        "passage": _count(o for o, _ in passages),
+        "floor": _count(areas),
+        "not_floor": _count(o for o, _ in voids),
+        "skipped": {why: _count(objs) for why, objs in sorted(reasons.items())},
+    }
+    health = scene.metadata.get("load_health")
+    if health:
+        for kind, why in (("failed", "geometry failed to load"), ("no_geometry", "no body geometry")):
+            if health.get(kind):
+                audit["skipped"][why] = dict(health[kind])
+    return audit

@@ -33,6 +33,24 @@ def _nearest_free_hint(grid: Grid, traversable: np.ndarray, cell: tuple[int, int
     return f"the nearest free point is ({x:.2f}, {y:.2f})"
 
 
+def _no_floor_reason(grid: Grid, xy: tuple[float, float]) -> str:
+    """Why a point without an object is not floor: the void it lies in, else outside the floor area."""
+    import shapely
+
+    point = shapely.Point(float(xy[0]), float(xy[1]))
+    for i in grid.metadata.get("void_ids", []):
+        obj = grid.objects[i]
+        geom = obj.footprint if obj.role == "void" else None
+        if obj.role == "stair":
+            from .build import plan_area
+
+            geom = plan_area(obj)
+        if geom is not None and geom.buffer(grid.resolution).contains(point):
+            what = "stair well" if obj.role == "stair" else "opening in the floor"
+            return f"over a {what}: {obj.name or obj.family!s}"
+    return "outside the walkable floor"
+
+
 def configuration_space(clearance: np.ndarray, robot_radius: float, walkable: np.ndarray) -> np.ndarray:
     """Cells where the centre of a round robot of ``robot_radius`` metres may be.
 
@@ -63,7 +81,7 @@ def mission_cells(grid: Grid, traversable: np.ndarray, start_xy: tuple[float, fl
         rc = grid.cell_of(xy, what)
         if not grid.walkable[rc]:
             obj = grid.object_at(rc)
-            inside = f"inside {obj.family!r}" if obj is not None else "outside the walkable floor"
+            inside = f"inside {obj.family!r}" if obj is not None else f"not floor ({_no_floor_reason(grid, xy)})"
             raise MissionError(f"{what} ({xy[0]:.2f}, {xy[1]:.2f}) is {inside}", _nearest_free_hint(grid, traversable, rc))
         if not traversable[rc]:
             raise MissionError(f"{what} ({xy[0]:.2f}, {xy[1]:.2f}) is closer to an obstacle than the robot radius",

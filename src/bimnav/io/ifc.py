@@ -4,9 +4,20 @@ Every physical element and every space with a body becomes a :class:`~bimnav.sce
 whose ``mesh`` is its tessellated body in world metres (openings already cut out of walls).
 Identity comes from the model: GlobalId, class, family (see :func:`bimnav.io.ifc_roles.family_of`),
 name, description, storey (walking up containment and aggregation), property sets flattened to
-``"Pset.Property"``. Roles are decided by class (:mod:`bimnav.io.ifc_roles`). A door also
-gets the plan ``footprint`` (and ``z_range``) of the opening it fills: that is the passage it
-opens between the rooms on either side of the wall, whose spaces stop at the wall faces.
+``"Pset.Property"``, ``ObjectType``, ``PredefinedType`` and classification references. Roles
+are decided by class (:mod:`bimnav.io.ifc_roles`). A door also gets the plan ``footprint``
+(and ``z_range``) of the opening it fills: that is the passage it opens between the rooms on
+either side of the wall, whose spaces stop at the wall faces. An opening without a filling
+becomes an object of its own: ``opening`` (through a wall: a passage when its bottom is at
+floor level, see :func:`bimnav.floorplan.floorplan`) or ``void`` (in a slab: not floor).
+
+Load health (:func:`load_health`): after the geometry is read, the elements of each class that
+loaded, that have a body representation but gave no geometry (failed), and that have no body
+at all are counted into ``scene.metadata["load_health"]``. When more than
+:data:`MAX_FAILED_FRACTION` of the elements with a body failed (and at least
+:data:`MIN_FAILED` of them), the model is refused with one :class:`UnsupportedFormatError`
+line (a header schema that does not match the body does this); any failure below that is a
+:class:`LoadWarning` with the counts.
 
 Storey elevations: IFC gives two candidates, the ``Elevation`` attribute (file units, relative
 to the building) and the storey's placement height (world). They agree in the usual case; when
@@ -20,6 +31,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+import warnings
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
@@ -30,12 +42,23 @@ import shapely
 from ..errors import InputError, UnsupportedFormatError
 from ..scene import Mesh, Scene, SceneObject, Storey
 from . import ifc_cache
-from .ifc_roles import DEFAULT_EXCLUDED, DEFAULT_INCLUDED, family_of, role_of, storey_of
+from .ifc_roles import (DEFAULT_EXCLUDED, DEFAULT_INCLUDED, classification_of, family_of, opening_role,
+                        predefined_type, role_of, storey_of)
 
 #: Schemas read (IfcOpenShell also opens IFC4X3_ADD2; its element classes map the same way).
 SUPPORTED_SCHEMAS = ("IFC2X3", "IFC4", "IFC4X3")
 #: Geometry settings; part of the cache key.
 GEOMETRY_SETTINGS = {"use-world-coords": True, "weld-vertices": True}
+#: Version of what is tessellated (2: unfilled openings too); part of the cache key.
+SELECTION_VERSION = 2
+#: Refuse a model when more than this fraction of its elements with a body gave no geometry ...
+MAX_FAILED_FRACTION = 0.5
+#: ... and at least this many did.
+MIN_FAILED = 3
+
+
+class LoadWarning(UserWarning):
+    """Some elements of a model gave no geometry (the counts are in the message)."""
 _HEADER_BYTES = 8192
 _TAIL_BYTES = 4096
 
@@ -82,10 +105,15 @@ def load_ifc(path: str | Path, *, progress: ProgressArg = None, cache: bool = Tr
     exclude = _class_list(model, exclude_classes, "exclude_classes")
     products = select_products(model, include, exclude)
     openings = _door_openings(products)
+    free_openings = _free_openings(model, products) if include is None else {}
     t0 = time.perf_counter()
-    settings_key = {**GEOMETRY_SETTINGS, "include": sorted(include or []), "exclude": sorted(exclude or [])}
-    meshes, cached = _meshes(path, model, products + list(openings.values()), settings_key, cache, report)
+    settings_key = {**GEOMETRY_SETTINGS, "include": sorted(include or []), "exclude": sorted(exclude or []),
+                    "selection": SELECTION_VERSION}
+    extra = list({o.id(): o for o in [*openings.values(), *free_openings]}.values())
+    meshes, cached = _meshes(path, model, products + extra, settings_key, cache, report)
     unit = _unit_scale(model)
+    health = load_health(products, meshes)
+    _check_health(path, health, schema)
 
     storey_entities = _storey_entities(model)
     storey_names = _unique_names(storey_entities)
@@ -97,13 +125,63 @@ def load_ifc(path: str | Path, *, progress: ProgressArg = None, cache: bool = Tr
             without_geometry += 1
             continue
         objects.append(_scene_object(len(objects), element, mesh, storey_names, openings, meshes))
+    for opening, role in free_openings.items():
+        mesh = meshes.get(opening.id())
+        if mesh is not None:
+            objects.append(_opening_object(len(objects), opening, role, mesh, storey_names, meshes))
     storeys, notes = _storeys(storey_entities, storey_names, objects, unit)
     return Scene(
         objects=objects, storeys=storeys, source=str(path), format="ifc", schema=schema,
         metadata={"unit_scale": unit, "cache": cache, "geometry_cached": cached,
                   "geometry_seconds": round(time.perf_counter() - t0, 3),
-                  "elements_without_geometry": without_geometry, "storey_notes": notes},
+                  "elements_without_geometry": without_geometry, "storey_notes": notes,
+                  "load_health": health},
     )
+
+
+# --- load health -------------------------------------------------------------------------
+
+
+def _has_body(element) -> bool:
+    rep = getattr(element, "Representation", None)
+    if rep is None:
+        return False
+    for r in getattr(rep, "Representations", None) or ():
+        if (r.RepresentationIdentifier or "Body") in ("Body", "Facetation", "") and r.Items:
+            return True
+    return False
+
+
+def load_health(products: list, meshes: dict[int, Mesh]) -> dict[str, Any]:
+    """Counts by IFC class of the elements that ``loaded`` (have geometry), ``failed`` (have a
+    body representation but gave no geometry) and have ``no_geometry`` (no body at all).
+
+    Returns ``{"loaded": {cls: n}, "failed": {cls: n}, "no_geometry": {cls: n}, "totals": {...},
+    "failed_fraction": f}`` with classes sorted by name.
+    """
+    out: dict[str, dict[str, int]] = {"loaded": {}, "failed": {}, "no_geometry": {}}
+    for e in products:
+        kind = "loaded" if e.id() in meshes else ("failed" if _has_body(e) else "no_geometry")
+        out[kind][e.is_a()] = out[kind].get(e.is_a(), 0) + 1
+    counts = {k: dict(sorted(v.items())) for k, v in out.items()}
+    totals = {k: sum(v.values()) for k, v in counts.items()}
+    with_body = totals["loaded"] + totals["failed"]
+    return {**counts, "totals": totals, "failed_fraction": round(totals["failed"] / with_body, 4) if with_body else 0.0}
+
+
+def _check_health(path: Path, health: dict[str, Any], schema: str) -> None:
+    failed = health["totals"]["failed"]
+    if not failed:
+        return
+    worst = sorted(health["failed"].items(), key=lambda kv: (-kv[1], kv[0]))[:3]
+    classes = ", ".join(f"{n} {c}" for c, n in worst)
+    with_body = health["totals"]["loaded"] + failed
+    line = f"{failed} of {with_body} elements with a body gave no geometry ({classes})"
+    if failed >= MIN_FAILED and health["failed_fraction"] > MAX_FAILED_FRACTION:
+        raise UnsupportedFormatError(
+            f"{path.name}: {line}, so a floor plan would miss them",
+            f"check that the header's schema {schema} matches the file's entities; export the model again")
+    warnings.warn(f"{path.name}: {line}; they are left out of the floor plan", LoadWarning, stacklevel=3)
 
 
 # --- file checks -------------------------------------------------------------------------
@@ -238,6 +316,18 @@ def _door_openings(products: list) -> dict[int, Any]:
     return out
 
 
+def _free_openings(model, products: list) -> dict[Any, str]:
+    """IfcOpeningElements without a filling that become objects: opening -> "opening" | "void"."""
+    hosts = {e.id() for e in products}
+    out: dict[Any, str] = {}
+    for o in _instances_of(model, "IfcOpeningElement"):
+        role = opening_role(o)
+        voided = [rel.RelatingBuildingElement.id() for rel in getattr(o, "VoidsElements", None) or ()]
+        if role is not None and any(h in hosts for h in voided):
+            out[o] = role
+    return out
+
+
 # --- geometry ----------------------------------------------------------------------------
 
 
@@ -301,6 +391,7 @@ def _scene_object(index: int, element, mesh: Mesh, storey_names: dict[int, str],
                   openings: dict[int, Any], meshes: dict[int, Mesh]) -> SceneObject:
     role, tags = role_of(element)
     family, type_name = family_of(element)
+    object_type = getattr(element, "ObjectType", None) or None
     storey = storey_of(element)
     description = getattr(element, "Description", None) or ""
     if not description and element.is_a("IfcSpace"):
@@ -310,6 +401,8 @@ def _scene_object(index: int, element, mesh: Mesh, storey_names: dict[int, str],
         description=description, ifc_class=element.is_a(), global_id=element.GlobalId,
         type_name=type_name, storey=storey_names.get(storey.id()) if storey is not None else None,
         properties=element_properties(element), mesh=mesh, tags=tags,
+        object_type=object_type, predefined_type=predefined_type(element),
+        classification=classification_of(element),
     )
     opening = openings.get(element.id())
     opening_mesh = meshes.get(opening.id()) if opening is not None else None
@@ -317,6 +410,31 @@ def _scene_object(index: int, element, mesh: Mesh, storey_names: dict[int, str],
         obj.footprint = _passage_through_host(opening, opening_mesh, meshes)
         obj.z_range = opening_mesh.z_range
     return obj
+
+
+def _opening_object(index: int, opening, role: str, mesh: Mesh, storey_names: dict[int, str],
+                    meshes: dict[int, Mesh]) -> SceneObject:
+    """An unfilled opening as an object: its plan where it cuts its host, its heights."""
+    from ..geometry.section import plan_footprint
+
+    host = opening.VoidsElements[0].RelatingBuildingElement
+    storey = storey_of(host)
+    footprint = _passage_through_host(opening, mesh, meshes) if role == "opening" else plan_footprint(mesh)
+    if role == "void" and footprint is not None and host.id() in meshes:
+        host_plan = plan_footprint(meshes[host.id()])
+        if host_plan is not None:  # the hole's outline: the part of the opening body over its slab's outline
+            outline = shapely.Polygon(host_plan.exterior) if host_plan.geom_type == "Polygon" else host_plan.convex_hull
+            cut = footprint.intersection(outline)
+            footprint = cut if not cut.is_empty else footprint
+    name = getattr(opening, "Name", None) or ""
+    return SceneObject(
+        id=index, family=f"opening in {host.is_a()}" if role == "opening" else f"void in {host.is_a()}",
+        role=role, name=name, description=getattr(opening, "Description", None) or "",
+        ifc_class=opening.is_a(), global_id=opening.GlobalId,
+        storey=storey_names.get(storey.id()) if storey is not None else None,
+        properties={"Host.GlobalId": host.GlobalId, "Host.Class": host.is_a(), "Host.Name": host.Name or ""},
+        footprint=footprint, z_range=mesh.z_range, mesh=mesh, tags=(role,),
+    )
 
 
 def _passage_through_host(opening, opening_mesh: Mesh, meshes: dict[int, Mesh]):

@@ -29,11 +29,15 @@ class RobotConfig(Settings):
     radius_m: float = Field(0.2, ge=0, le=10, description="robot radius, m")
     height_m: float = Field(1.0, gt=0, le=20, description="top of the height band above the floor, m")
     floor_clearance_m: float = Field(0.05, ge=0, le=20, description="bottom of the band above the floor, m")
+    step_height_m: float = Field(0.03, ge=0, le=1, description="highest sill or step the robot drives over, m: "
+                                 "an unfilled opening whose bottom is this low is a passage")
 
     @model_validator(mode="after")
     def _band(self) -> RobotConfig:
         if not self.floor_clearance_m < self.height_m:
             raise ValueError(f"height_m {self.height_m} must be above floor_clearance_m {self.floor_clearance_m}")
+        if not self.step_height_m < self.height_m:
+            raise ValueError(f"step_height_m {self.step_height_m} must be below height_m {self.height_m}")
         return self
 
 

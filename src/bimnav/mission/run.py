@@ -177,7 +177,8 @@ def cut_floor(scene: Scene, config: MissionConfig, progress: Progress | None = N
     robot = config.robot
     say("building the floor plan")
     grid = floorplan(scene, storey=config.floor.storey, resolution=config.floor.resolution_m,
-                     band=Band(height=robot.height_m, clearance=robot.floor_clearance_m),
+                     band=Band(height=robot.height_m, clearance=robot.floor_clearance_m,
+                               step_height=robot.step_height_m),
                      door_states=config.floor.door_states, progress=progress)
     if grid.storey:
         say(f"storey {grid.storey!r}: {grid.shape[0]} x {grid.shape[1]} cells at {grid.resolution} m")

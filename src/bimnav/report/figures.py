@@ -57,6 +57,25 @@ def _base(ax, grid: Grid) -> None:
     ax.set_aspect("equal")
 
 
+#: Windows and curtain walls (roles drawn as ``"window"`` in :data:`bimnav.scene.ROLE_POLICY`).
+WINDOW_COLOUR = "#4fc3f7"
+
+
+def _window_cells(grid: Grid) -> np.ndarray:
+    cells = np.zeros(grid.shape, bool)
+    for i in grid.metadata.get("window_ids", []):
+        cells |= grid.labels == i
+    return cells & ~grid.walkable
+
+
+def draw_windows(ax, grid: Grid) -> bool:
+    """Window and curtain-wall cells in :data:`WINDOW_COLOUR` (never white like floor); True if any."""
+    cells = _window_cells(grid)
+    if cells.any():
+        _show(ax, grid, np.where(cells, 1.0, np.nan), cmap=ListedColormap([WINDOW_COLOUR]), vmin=0, vmax=1)
+    return bool(cells.any())
+
+
 def draw_objects_by_danger(ax, grid: Grid, coefficients: Mapping[int, float]) -> None:
     """Occupied cells coloured by their object's danger coefficient (yellow low .. red high)."""
     _base(ax, grid)
@@ -67,6 +86,8 @@ def draw_objects_by_danger(ax, grid: Grid, coefficients: Mapping[int, float]) ->
     occupied = (grid.labels >= 0) & ~grid.walkable
     values = np.where(occupied, lut[np.clip(grid.labels, 0, len(grid.objects))], np.nan)
     _show(ax, grid, values, cmap=DANGER_CMAP, vmin=0, vmax=1)
+    if draw_windows(ax, grid):
+        ax.legend(handles=[Patch(color=WINDOW_COLOUR, label="window")], loc="lower left", fontsize=7, frameon=False)
 
 
 def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int = 10):
@@ -95,7 +116,7 @@ def draw_objects_by_class(ax, grid: Grid) -> None:
     values = np.where(grid.labels >= 0, lut[np.clip(grid.labels, 0, len(grid.objects))], np.nan)
     values[values < 0] = np.nan
     door = np.zeros(grid.shape, bool)
-    for i in grid.metadata.get("open_door_ids", []):
+    for i in [*grid.metadata.get("open_door_ids", []), *grid.metadata.get("opening_ids", [])]:
         door |= grid.labels == i
     _show(ax, grid, np.where(door, np.nan, values), cmap=ListedColormap(
         [CLASS_COLOURS[k % len(CLASS_COLOURS)] for k in range(max(1, len(classes)))]), vmin=-0.5,
@@ -103,7 +124,9 @@ def draw_objects_by_class(ax, grid: Grid) -> None:
     handles = [Patch(color=CLASS_COLOURS[index[c] % len(CLASS_COLOURS)], label=c) for c in classes]
     if door.any():
         _show(ax, grid, np.where(door, 1.0, np.nan), cmap=ListedColormap(["#7fd37f"]), alpha=0.8)
-        handles.append(Patch(color="#7fd37f", label="open door (passable)"))
+        handles.append(Patch(color="#7fd37f", label="open door / opening (passable)"))
+    if draw_windows(ax, grid):
+        handles.append(Patch(color=WINDOW_COLOUR, label="window"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
 
 
