@@ -300,3 +300,31 @@ def test_random_doors_openings_and_voids_come_out_right(tmp_path_factory, kind, 
         assert not grid.walkable[grid.cell_of((x + size / 2, y + size / 2))]
     if kind == "window":
         assert not grid.walkable[grid.cell_of((4.1, at + width / 2))]
+
+
+# --- the shared models, checked against themselves ------------------------------------------
+
+SHARED_FLOORS = [("fzk", "Erdgeschoss"), ("fzk", "Dachgeschoss"), ("duplex", "Level 1"), ("duplex", "Level 2"),
+                 ("samplehouse", "Ground Floor"), ("3rooms", "My Storey")]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("key, storey", SHARED_FLOORS)
+def test_shared_models_against_their_own_spaces_doors_and_voids(scenes, key, storey):
+    scene = scenes(key)
+    grid = floorplan(scene, storey=storey)
+    rows = check_space_areas(scene, grid)
+    check_passages(scene, grid)
+    check_voids(scene, grid)
+    assert rows and sum(r["walkable_m2"] for r in rows) > 0.5 * sum(r["footprint_m2"] for r in rows)
+
+
+@pytest.mark.slow
+def test_fzk_attic_roof_and_stair_well(scenes):
+    scene = scenes("fzk")
+    grid = floorplan(scene, storey="Dachgeschoss")
+    assert grid.metadata["audit"]["block"]["IfcSlab"] == 2  # the two roof slabs come down into the band
+    assert grid.metadata["audit"]["not_floor"] == {"IfcOpeningElement": 1}  # the stair well
+    free = configuration_space(clearance_map(grid.walkable, grid.resolution), 0.15, grid.walkable)
+    with pytest.raises(MissionError, match="not floor .*opening in the floor"):
+        mission_cells(grid, free, (3.0, 5.0), (9.5, 2.5))

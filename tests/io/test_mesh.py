@@ -85,7 +85,7 @@ def test_names_give_families_and_roles(house_files):
     assert roles["Furniture_Piano:1370x600x1170mm"] == "obstacle"
     assert roles["Doors_IntSgl:810x2110mm"] == "door"
     assert roles["Windows_Sgl_Plain:1810x1210mm"] == "window"
-    assert roles["Basic Roof:Roof_Flat-4Felt-150Ins-50Scr-150Conc-12Plr"] == "ignore"
+    assert roles["Basic Roof:Roof_Flat-4Felt-150Ins-50Scr-150Conc-12Plr"] == "roof"  # headroom, by its underside
     assert {o.role for o in scene.objects if o.name.startswith("Floor:")} == {"slab"}
     assert scene.metadata["floor"] == "named floors"
 

@@ -8,7 +8,8 @@ A mesh file has geometry and names but no building semantics, so bimnav reads wh
   Revit-style ``Family:Type:Id`` names, ``Family:Type``.
 * **roles** — from words in the name: ``floor``/``slab``/``ground`` -> ``slab``, ``door`` ->
   ``door``, ``window`` -> ``window``, ``stair``/``step``/``ramp`` -> ``stair``,
-  ``roof``/``ceiling`` -> ``ignore``, ``space`` -> ``space``; everything else is an obstacle.
+  ``roof`` -> ``roof`` and ``ceiling`` -> ``covering`` (both block where their underside comes
+  into the robot's band), ``space`` -> ``space``; everything else is an obstacle.
 * **walkable area** — the nodes named as floors. Without any, the lowest upward-facing
   horizontal faces of the whole model (an extra object ``floor (derived)``); when those cover
   less than a quarter of the model's plan (no floor modelled at all), the convex hull of the
@@ -32,7 +33,7 @@ import shapely
 
 from ..errors import InputError, UnsupportedFormatError
 from ..scene import Mesh, Scene, SceneObject
-from .ifc_roles import split_revit_name
+from .ifc_roles import split_revit_name, strip_ids
 
 UpAxis = Literal["auto", "y", "z"]
 
@@ -40,7 +41,8 @@ ROLE_WORDS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("stair", ("stair", "step", "ramp", "escalator")),
     ("door", ("door",)),
     ("window", ("window",)),
-    ("ignore", ("roof", "ceiling")),
+    ("roof", ("roof",)),
+    ("covering", ("ceiling",)),
     ("slab", ("floor", "slab", "ground")),
     ("space", ("space", "ifcspace")),
 )
@@ -95,6 +97,7 @@ def load_mesh(path: str | Path, *, up: UpAxis = "auto", scale: float = 1.0, prog
             id=len(objects), family=family_from_name(name), role=role, name=name,
             mesh=Mesh(np.ascontiguousarray(v, dtype=np.float64), np.ascontiguousarray(faces, dtype=np.int64)),
             tags=("stair",) if role == "stair" else (),
+            predefined_type="CEILING" if role == "covering" else None,
         ))
     floor_source = "named floors"
     if not any(o.role in ("slab", "space") for o in objects):
@@ -156,10 +159,12 @@ def family_from_name(name: str) -> str:
     --------
     >>> family_from_name("Chair.001"), family_from_name("Furniture_Piano:1370x600x1170mm:293961_0908ae")
     ('Chair', 'Furniture_Piano:1370x600x1170mm')
+    >>> family_from_name("M_Toilet Paper Holder:9184:9184:247606"), family_from_name("Stool (2)")
+    ('M_Toilet Paper Holder', 'Stool')
     """
     base = _COPY_SUFFIX.sub("", name.strip()) or name.strip() or "mesh"
     revit = split_revit_name(base) or split_revit_name(name)
-    return revit[0] if revit else base
+    return revit[0] if revit else (strip_ids(base) or base)
 
 
 def detect_up_axis(vertex_sets: list[np.ndarray]) -> str:
