@@ -511,7 +511,7 @@ def floor_audit(scene: Scene, storey_name: str | None, blocking: list, passages:
     }
     health = scene.metadata.get("load_health")
     if health:
-        for kind, why in (("failed", "geometry failed to load"), ("no_geometry", "no body geometry")):
+        for kind, why in (("failed", "geometry failed to load, whole model"), ("no_geometry", "no body geometry, whole model")):
             if health.get(kind):
                 audit["skipped"][why] = dict(health[kind])
     return audit
