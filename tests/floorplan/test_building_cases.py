@@ -328,3 +328,18 @@ def test_fzk_attic_roof_and_stair_well(scenes):
     free = configuration_space(clearance_map(grid.walkable, grid.resolution), 0.15, grid.walkable)
     with pytest.raises(MissionError, match="not floor .*opening in the floor"):
         mission_cells(grid, free, (3.0, 5.0), (9.5, 2.5))
+
+
+def test_a_space_without_floor_at_this_level_is_not_walkable(tmp_path):
+    c = cases.CaseIfc((("Level 1", 0.0), ("Level 2", 3.0)))
+    c.room("Gallery", 0, 0, 4, 4, z0=3.0, storey="Level 2")
+    c.box("IfcSpace", "Atrium", 4, 0, 0.0, 3, 4, 5.5, storey="Level 2")  # the air space, from the ground up
+    c.room("Hall", 0, 0, 7, 4)
+    scene = load_ifc(c.write(tmp_path / "atrium.ifc"), progress=False)
+    grid = floorplan(scene, storey="Level 2")
+    assert grid.walkable[grid.cell_of((2, 2))] and grid.extent[1] < 4.5  # the atrium is not floor up here
+    assert grid.metadata["audit"]["skipped"]["space without floor at this level"] == {"IfcSpace": 1}
+    only = cases.CaseIfc((("Level 1", 0.0),))
+    only.box("IfcSpace", "Raised", 0, 0, 0.4, 3, 3, 2.5)  # the only space: the storey height is off, keep it
+    grid = floorplan(load_ifc(only.write(tmp_path / "raised.ifc"), progress=False))
+    assert grid.walkable[grid.cell_of((1.5, 1.5))]

@@ -357,6 +357,8 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
             skipped.append((o, "space without floor at this level"))
         else:
             spaces.append(o)
+    if not spaces and skipped:  # no space at the floor level at all: a storey height off, not voids
+        spaces, skipped = [o for o, _ in skipped], []
     areas = spaces or [o for o in objects if o.role == "slab"]
     area_geoms = [g for g in (plan_area(o) for o in areas) if _valid(g)]
     if not area_geoms:
