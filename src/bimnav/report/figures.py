@@ -121,11 +121,12 @@ def draw_objects_by_class(ax, grid: Grid) -> None:
     _show(ax, grid, np.where(door, np.nan, values), cmap=ListedColormap(
         [CLASS_COLOURS[k % len(CLASS_COLOURS)] for k in range(max(1, len(classes)))]), vmin=-0.5,
         vmax=max(1, len(classes)) - 0.5)
-    window_ids = set(grid.metadata.get("window_ids", []))
-    drawn_as_window = {names[i] for i in window_ids} - {names[i] for i in np.unique(grid.labels[grid.labels >= 0]).tolist()
-                                                         if i not in window_ids}
-    handles = [Patch(color=CLASS_COLOURS[index[c] % len(CLASS_COLOURS)], label=c) for c in classes
-               if c not in drawn_as_window]
+    # classes drawn only as windows or passages get those legend entries, not their own
+    overdrawn = set(grid.metadata.get("window_ids", [])) | set(grid.metadata.get("open_door_ids", [])) | set(
+        grid.metadata.get("opening_ids", []))
+    present = np.unique(grid.labels[grid.labels >= 0]).tolist()
+    own = {names[i] for i in present if i not in overdrawn}
+    handles = [Patch(color=CLASS_COLOURS[index[c] % len(CLASS_COLOURS)], label=c) for c in classes if c in own]
     if door.any():
         _show(ax, grid, np.where(door, 1.0, np.nan), cmap=ListedColormap(["#7fd37f"]), alpha=0.8)
         handles.append(Patch(color="#7fd37f", label="open door / opening (passable)"))
