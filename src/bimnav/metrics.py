@@ -88,3 +88,61 @@ def path_metrics(grid: Grid, path: np.ndarray, clearance: np.ndarray) -> dict[st
         "min_clearance_m": float(along.min()),
         "cells": int(len(path)),
     }
+
+
+HAZARD_DANGER = 0.7
+"""Objects at least this dangerous count for ``hazard_clearance_m``."""
+
+
+def exposure_field(grid: Grid, coefficients: dict[int, float], decay_m: float, epsilon: float = 1e-4) -> np.ndarray:
+    """``sum_i c_i exp(-d_i / decay)`` per cell over the objects of ``coefficients`` (metres to each object).
+
+    Unsmoothed, ``k_rep = 1``; the floor boundary (id ``len(grid.objects)``) is left out: exposure
+    measures what the objects' dangers say, not the edge of the map.
+
+    Examples
+    --------
+    >>> g = Grid(1.0, (0.0, 0.0), np.ones((1, 4), bool), np.array([[0, -1, -1, -1]]), objects=[None])
+    >>> np.round(exposure_field(g, {0: 1.0}, 1.0).astype(float), 3).tolist()
+    [[1.0, 0.368, 0.135, 0.05]]
+    """
+    from .fields import repulsive_field
+
+    coeffs = {i: c for i, c in coefficients.items() if 0 <= i < len(grid.objects) and c > 0}
+    return repulsive_field(grid.labels, coeffs, grid.resolution, k_rep=1.0, decay=decay_m, epsilon=epsilon)
+
+
+def path_exposure_m(path: np.ndarray, field: np.ndarray, resolution: float) -> float:
+    """Exposure of a cell path in metres: ``sum(step_m * field[entered cell])``, the integral of the
+    field along the path (what the detour-budget search minimises).
+
+    Examples
+    --------
+    >>> path_exposure_m(np.array([[0, 0], [0, 1], [0, 2]]), np.array([[0.0, 1.0, 2.0]]), 0.5)
+    1.5
+    """
+    from .search.budget import path_exposure
+
+    return path_exposure(path, field) * resolution
+
+
+def hazard_clearance(grid: Grid, path: np.ndarray, coefficients: dict[int, float],
+                     threshold: float = HAZARD_DANGER) -> float | None:
+    """Smallest distance (m, cell centres) from the path to any object with danger >= ``threshold``; None if none.
+
+    Examples
+    --------
+    >>> g = Grid(1.0, (0.0, 0.0), np.ones((1, 4), bool), np.array([[0, -1, -1, -1]]), objects=[None])
+    >>> hazard_clearance(g, np.array([[0, 2], [0, 3]]), {0: 0.9}), hazard_clearance(g, np.array([[0, 3]]), {0: 0.1})
+    (2.0, None)
+    """
+    ids = [i for i, c in coefficients.items() if 0 <= i < len(grid.objects) and c >= threshold]
+    if not ids or len(path) == 0:
+        return None
+    wanted = np.zeros(len(grid.objects) + 1, dtype=bool)
+    wanted[ids] = True
+    cells = np.argwhere((grid.labels >= 0) & wanted[np.clip(grid.labels, 0, len(grid.objects))])
+    if len(cells) == 0:
+        return None
+    dist, _ = cKDTree(path).query(cells)
+    return float(dist.min()) * grid.resolution

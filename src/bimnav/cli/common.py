@@ -51,6 +51,63 @@ def parse_door(text: str) -> tuple[str, str]:
     return name, state.lower()
 
 
+def parse_keep_out(text: str) -> tuple[float, float]:
+    """``DANGER=METRES`` -> (danger, metres)."""
+    d, sep, m = text.partition("=")
+    try:
+        if not sep:
+            raise ValueError
+        danger, metres = float(d), float(m)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected DANGER=METRES (e.g. 0.8=1.0), got {text!r}") from None
+    return danger, metres
+
+
+def parse_family_keep_out(text: str) -> tuple[str, float]:
+    """``FAMILY=METRES`` -> (family, metres)."""
+    name, sep, m = text.rpartition("=")
+    try:
+        if not sep or not name:
+            raise ValueError
+        return name, float(m)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected FAMILY=METRES (e.g. Forklift=2.0), got {text!r}") from None
+
+
+def print_plan_warnings(plans: Any) -> None:
+    """The plans' keep-out warnings, each once, as ``bimnav: warning: ...`` lines on stderr."""
+    seen: dict[str, None] = {}
+    for p in plans:
+        for w in p.warnings:
+            seen.setdefault(w, None)
+    for w in seen:
+        print(f"bimnav: warning: {w}", file=sys.stderr)
+
+
+def add_safety_options(p: argparse.ArgumentParser) -> None:
+    sf, n2 = DEFAULTS.safety, DEFAULTS.nav2
+    g = p.add_argument_group("safety")
+    rules = ", ".join(f"danger >= {d:g}: {m:g} m" for d, m in sf.keep_out)
+    setting(g, "--keep-out", action="append", type=parse_keep_out, metavar="DANGER=METRES", section="safety",
+            name="keep_out", help="keep every object of danger >= DANGER at least METRES from the robot's body, "
+                                  f"as a hard constraint (repeatable; the strictest rule wins; default: {rules}; "
+                                  "relaxed only where no route keeps it, with a warning)")
+    setting(g, "--keep-out-family", action="append", type=parse_family_keep_out, metavar="FAMILY=METRES",
+            section="safety", name="keep_out_families", help="keep-out margin for one family (repeatable)")
+    setting(g, "--no-keep-out", action="store_const", const=(), dest="keep_out", section="safety", name="keep_out",
+            help="no keep-out rules by danger (the default policy off)")
+    setting(g, "--max-detour", type=float, metavar="F", section="safety", name="max_detour",
+            help="detour budget: the least-exposure path at most (1+F) x the shortest that keeps the same margins "
+                 "(runs the 'budget' planner)")
+    g = p.add_argument_group("nav2 planner")
+    setting(g, "--nav2-inflation-radius", type=float, section="nav2", name="inflation_radius_m",
+            help=f"Nav2 inflation_radius, m (default {n2.inflation_radius_m})")
+    setting(g, "--nav2-cost-scaling-factor", type=float, section="nav2", name="cost_scaling_factor",
+            help=f"Nav2 inflation cost_scaling_factor (default {n2.cost_scaling_factor})")
+    setting(g, "--nav2-cost-travel-multiplier", type=float, section="nav2", name="cost_travel_multiplier",
+            help=f"Smac 2D cost_travel_multiplier (default {n2.cost_travel_multiplier})")
+
+
 def default_of(section: str | None, name: str) -> Any:
     """The config default of a setting (for help texts)."""
     return getattr(getattr(DEFAULTS, section) if section else DEFAULTS, name)
@@ -126,6 +183,7 @@ def add_planner_options(p: argparse.ArgumentParser) -> None:
     setting(g, "--detour-weight", type=float, section="fields", name="detour_weight",
             help=f"walking distance: a metre counts 1 + this x U_rep, so the pull leads round danger "
                  f"(default {f.detour_weight}; 0 = plain walking distance)")
+    add_safety_options(p)
     g = p.add_argument_group("search")
     setting(g, "--w1", type=float, section="search", name="w1", help=f"MHA* heuristic inflation (default {s.w1})")
     setting(g, "--w2", type=float, section="search", name="w2", help=f"MHA* inadmissible/anchor factor (default {s.w2})")
@@ -169,7 +227,7 @@ def mission_config(args: argparse.Namespace, **top: Any) -> MissionConfig:
         value = getattr(args, dest)
         if name == "context_file":
             section, name, value = "danger", "context", read_context_file(value)
-        if name in ("doors", "exports"):
+        if name in ("doors", "exports", "keep_out", "keep_out_families"):
             value = tuple(value)
         if section is None:
             values[name] = value

@@ -11,7 +11,7 @@ from ..mission.compare import ratios, results_table
 from ..mission.run import MissionResult
 from ..report.write import write_outputs
 from .common import (add_mission_options, add_model_options, add_output_options, add_planner_options,
-                     mission_config, progress_printer)
+                     mission_config, print_plan_warnings, progress_printer)
 from .mission import prepare, print_families
 
 DEFAULT_SET = ",".join(COMPARE_PLANNERS)
@@ -45,13 +45,21 @@ def parse_planners(text: str) -> tuple[str, ...]:
     return names
 
 
+def with_budget(planners: tuple[str, ...], args: argparse.Namespace) -> tuple[str, ...]:
+    """``planners`` plus ``budget`` when ``--max-detour`` is given."""
+    if getattr(args, "max_detour", None) is not None and "budget" not in planners:
+        return (*planners, "budget")
+    return planners
+
+
 def run(args: argparse.Namespace) -> int:
     say = progress_printer(args.quiet)
-    config = mission_config(args, planners=parse_planners(args.planners))
+    config = mission_config(args, planners=with_budget(parse_planners(args.planners), args))
     floor = prepare(args, config, say)
     result = MissionResult(config=config, floor=floor, start=args.start, goal=args.goal,
                            plans=plan_floor(floor, args.start, args.goal, config, say))
     plans = result.plans
+    print_plan_warnings(plans)
     if args.out:
         write_outputs(args.out, result, field_figures=True)
     if args.json:

@@ -10,7 +10,8 @@ from ..mission import PAPER_PLANNERS, plan_floor
 from ..mission.compare import ratios, results_table
 from ..mission.run import MissionResult
 from ..report.write import write_outputs
-from .common import add_model_options, add_output_options, add_planner_options, mission_config, progress_printer
+from .common import (add_model_options, add_output_options, add_planner_options, mission_config, print_plan_warnings,
+                     progress_printer)
 from .mission import prepare, print_families
 
 
@@ -48,6 +49,7 @@ def run(args: argparse.Namespace) -> int:
     start, goal = (mission["start"][0], mission["start"][1]), (mission["goal"][0], mission["goal"][1])
     result = MissionResult(config=config, floor=floor, start=start, goal=goal,
                            plans=plan_floor(floor, start, goal, config, say))
+    print_plan_warnings(result.plans)
     say(f"writing figures and reports to {out}")
     files = write_outputs(out, result, field_figures=True)
     plans = result.plans

@@ -12,7 +12,7 @@ from ..mission import PLANNERS
 from ..mission.evaluate import DEFAULT_EVALUATED, evaluate, evaluation_table
 from .common import (add_model_options, add_planner_options, add_robot_option, mission_config,
                      progress_printer)
-from .compare import parse_planners
+from .compare import parse_planners, with_budget
 from .mission import prepare
 
 DEFAULT_SAFE = ",".join(DEFAULT_EVALUATED)
@@ -43,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     if not 1 <= args.missions <= 10000:
         raise InputError("--missions must be between 1 and 10000")
     say = progress_printer(args.quiet)
-    config = mission_config(args, planners=parse_planners(args.planners))
+    config = mission_config(args, planners=with_budget(parse_planners(args.planners), args))
     floor = prepare(args, config, say)
     grid = floor.grid
     ev = evaluate(floor, missions=args.missions, seed=args.seed, progress=say)

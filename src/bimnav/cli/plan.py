@@ -8,7 +8,7 @@ from ..mission import PLANNERS, plan_floor
 from ..mission.run import MissionResult
 from ..report.write import write_outputs
 from .common import (add_mission_options, add_model_options, add_output_options, add_planner_options,
-                     mission_config, progress_printer)
+                     mission_config, print_plan_warnings, progress_printer)
 from .mission import prepare
 
 
@@ -18,8 +18,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("plan", help="plan a path on a model and write its report, path and picture",
                        description="Plan a safe path from --start to --goal (world metres) on a model's storey.")
     p.add_argument("model", help="model file: .ifc, .json scene, ROS map .yaml, .gltf/.glb/.obj")
-    p.add_argument("--planner", choices=list(PLANNERS), default="mha",
-                   help="mha: danger-weighted Multi-Heuristic A* (default); astar: naive A*; cost: cost-aware A*; "
+    p.add_argument("--planner", choices=list(PLANNERS), default=None,
+                   help="mha: danger-weighted Multi-Heuristic A* (default; 'budget' when --max-detour is given); "
+                        "astar: naive A*; cost: cost-aware A*; budget: least exposure within --max-detour; "
+                        "nav2: Nav2's inflation costmap + Smac 2D; "
                         "mha_smoothed / mha_unsmoothed: MHA* with every object at the default danger")
     p.add_argument("--out", default="bimnav-out/plan", help="output folder (default bimnav-out/plan)")
     p.add_argument("--json", action="store_true", help="print report.json to stdout instead of a summary")
@@ -33,17 +35,21 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     say = progress_printer(args.quiet)
-    config = mission_config(args, planners=(args.planner,))
+    planner = args.planner or ("budget" if getattr(args, "max_detour", None) is not None else "mha")
+    config = mission_config(args, planners=(planner,))
     floor = prepare(args, config, say)
     result = MissionResult(config=config, floor=floor, start=args.start, goal=args.goal,
                            plans=plan_floor(floor, args.start, args.goal, config, say))
+    print_plan_warnings(result.plans)
     files = write_outputs(args.out, result)
     if args.json:
         print(files["report"].read_text(encoding="utf-8"), end="")
         return 0
     chosen = result.chosen
     m = chosen.metrics
+    hz = "none" if m.get("hazard_clearance_m") is None else f"{m['hazard_clearance_m']:.2f} m"
     print(f"{chosen.label}: {m['path_length_m']:.2f} m, ADO {m['ado_m']:.2f} m, min clearance "
-          f"{m['min_clearance_m']:.2f} m, {m['expansions']} expansions, bound {m['bound']:.2f}, {m['time_s']:.3f} s")
+          f"{m['min_clearance_m']:.2f} m, exposure {m['exposure']:.3f}, hazard clearance {hz}, "
+          f"{m['expansions']} expansions, bound {m['bound']:.2f}, {m['time_s']:.3f} s")
     print("wrote " + ", ".join(str(p) for p in files.values()))
     return 0

@@ -19,8 +19,9 @@ from pydantic import Field, field_validator, model_validator
 from .._settings import Settings
 from ..errors import InputError
 from ..fields import FieldParams
-from .plan import SearchParams
+from .plan import Nav2Params, SearchParams
 from .registry import BASELINE, PLANNERS
+from .safety import SafetyConfig
 
 
 class RobotConfig(Settings):
@@ -106,6 +107,9 @@ class OutputConfig(Settings):
 class MissionConfig(Settings):
     """Every setting of a mission, frozen.
 
+    ``safety`` holds the keep-out margins (default: objects of danger >= 0.8 kept 0.5 m from
+    the robot's body, relaxed with a warning where no route keeps them) and the detour budget.
+
     Examples
     --------
     >>> cfg = MissionConfig(robot={"radius_m": 0.3}, planners=("mha", "cost"))
@@ -119,7 +123,7 @@ class MissionConfig(Settings):
     >>> MissionConfig(planners=("dijkstra",))
     Traceback (most recent call last):
     ...
-    bimnav.errors.InputError: invalid planner keys (MissionConfig planners): unknown planner 'dijkstra' (choose from astar, mha_unsmoothed, mha_smoothed, mha, cost)
+    bimnav.errors.InputError: invalid planner keys (MissionConfig planners): unknown planner 'dijkstra' (choose from astar, mha_unsmoothed, mha_smoothed, mha, cost, budget, nav2)
     """
 
     robot: RobotConfig = RobotConfig()
@@ -127,6 +131,8 @@ class MissionConfig(Settings):
     danger: DangerConfig = DangerConfig()
     fields: FieldParams = FieldParams()
     search: SearchParams = SearchParams()
+    safety: SafetyConfig = SafetyConfig()
+    nav2: Nav2Params = Nav2Params()
     planners: tuple[str, ...] = Field(("mha",), min_length=1, description="planner keys, in order")
     baseline: str | None = Field(BASELINE, description="planner every other is compared against (None: none)")
     outputs: OutputConfig = OutputConfig()
@@ -169,7 +175,7 @@ class MissionConfig(Settings):
         """Read a YAML (``.yaml``/``.yml``) or TOML (``.toml``) config file.
 
         The file holds the sections of this class (``robot:``, ``floor:``, ``danger:``,
-        ``fields:``, ``search:``, ``planners:``, ``baseline:``, ``outputs:``); anything else
+        ``fields:``, ``search:``, ``safety:``, ``nav2:``, ``planners:``, ``baseline:``, ``outputs:``); anything else
         is an :class:`InputError`.
         """
         p = Path(path)

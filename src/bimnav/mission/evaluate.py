@@ -87,15 +87,19 @@ def sample_missions(grid: Grid, regions: list[tuple[str, np.ndarray]], traversab
     return missions
 
 
+def _r4(v: float) -> float | None:
+    return round(v, 4) if np.isfinite(v) else None
+
+
 def _distribution(values: Sequence[float]) -> dict[str, float | None]:
-    v = np.asarray([x for x in values if np.isfinite(x)], dtype=float)
+    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
     if v.size == 0:
         return {"median": None, "p10": None, "p90": None}
     return {"median": round(float(np.median(v)), 4), "p10": round(float(np.percentile(v, 10)), 4),
             "p90": round(float(np.percentile(v, 90)), 4)}
 
 
-DEFAULT_EVALUATED: tuple[str, ...] = ("mha_smoothed", "mha", "cost")
+DEFAULT_EVALUATED: tuple[str, ...] = ("mha_smoothed", "mha", "cost", "nav2")
 
 
 def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: MissionConfig | None = None,
@@ -107,8 +111,10 @@ def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: Mission
     Returns
     -------
     Evaluation
-        ``planners[key]`` has ``length_ratio`` and ``ado_ratio`` (each ``median``, ``p10``,
-        ``p90`` over the missions), ``min_clearance_gain_m`` and ``time_s``.
+        ``planners[key]`` has ``length_ratio``, ``ado_ratio``, ``exposure_ratio``,
+        ``hazard_clearance_gain_m`` (each ``median``, ``p10``, ``p90`` over the missions),
+        ``min_clearance_gain_m``, ``detour`` and ``time_s``, and ``vs_nav2`` (the same four
+        against the ``nav2`` planner) when it ran.
     """
     config = config or floor.config
     if config.baseline is None:
@@ -128,14 +134,22 @@ def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: Mission
         except BimnavError as exc:
             failures.append({**m, "error": str(exc)})
             continue
-        row = {**m, "time_s": round(time.perf_counter() - t0, 4), "results": {}}
+        row = {**m, "time_s": round(time.perf_counter() - t0, 4), "results": {},
+               "warnings": sorted({w for p in plans for w in p.warnings})}
+        nav2 = next((p for p in plans if p.planner == "nav2"), None)
         for p in plans:
+            hz = p.metrics.get("hazard_clearance_m")
             row["results"][p.planner] = {"path_length_m": round(p.metrics["path_length_m"], 4),
                                          "ado_m": round(p.metrics["ado_m"], 4),
                                          "min_clearance_m": round(p.metrics["min_clearance_m"], 4),
+                                         "exposure": round(p.metrics["exposure"], 4),
+                                         "hazard_clearance_m": None if hz is None else round(hz, 4),
+                                         "detour": round(p.metrics.get("detour", 0.0), 4),
                                          "time_s": round(p.metrics["time_s"], 4),
-                                         **({k2: round(v2, 4) for k2, v2 in ratios(p, plans[0]).items()}
+                                         **({k2: _r4(v2) for k2, v2 in ratios(p, plans[0]).items()}
                                             if p is not plans[0] else {})}
+            if nav2 is not None and p is not nav2 and p is not plans[0]:
+                row["results"][p.planner]["vs_nav2"] = {k2: _r4(v2) for k2, v2 in ratios(p, nav2).items()}
         rows.append(row)
     summary: dict[str, dict[str, Any]] = {}
     for key in keys[1:]:
@@ -144,9 +158,16 @@ def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: Mission
             "label": planner_label(key),
             "length_ratio": _distribution([r["length_ratio"] for r in rs]),
             "ado_ratio": _distribution([r["ado_ratio"] for r in rs]),
+            "exposure_ratio": _distribution([r["exposure_ratio"] for r in rs]),
+            "hazard_clearance_gain_m": _distribution([r["hazard_clearance_gain_m"] for r in rs]),
             "min_clearance_gain_m": _distribution([r["min_clearance_gain_m"] for r in rs]),
+            "detour": _distribution([r["detour"] for r in rs]),
             "time_s": _distribution([r["time_s"] for r in rs]),
         }
+        if all("vs_nav2" in r for r in rs) and rs:
+            summary[key]["vs_nav2"] = {k2: _distribution([r["vs_nav2"][k2] for r in rs])
+                                       for k2 in ("length_ratio", "ado_ratio", "exposure_ratio",
+                                                  "hazard_clearance_gain_m")}
     return Evaluation(missions=rows, failures=failures, planners=summary,
                       baseline={"planner": keys[0],
                                 "time_s": _distribution([r["results"][keys[0]]["time_s"] for r in rows])})
@@ -157,11 +178,14 @@ def evaluation_table(ev: Evaluation) -> str:
     def fmt(d):
         return "n/a" if d["median"] is None else f"{d['median']:.3f} [{d['p10']:.3f}, {d['p90']:.3f}]"
 
-    head = f"{'Planner':<24} {'length ratio':>24} {'ADO ratio':>24} {'min-clearance gain (m)':>26}"
+    cols = ("length_ratio", "ado_ratio", "exposure_ratio", "hazard_clearance_gain_m")
+    names = ("length ratio", "ADO ratio", "exposure ratio", "hazard-clearance gain (m)")
+    head = f"{'Planner':<30} {'vs':<8}" + "".join(f" {n:>26}" for n in names)
     lines = [head, "-" * len(head)]
     for name, s in ev.planners.items():
-        lines.append(f"{s['label']:<24} {fmt(s['length_ratio']):>24} {fmt(s['ado_ratio']):>24} "
-                     f"{fmt(s['min_clearance_gain_m']):>26}")
+        lines.append(f"{s['label']:<30} {'A*':<8}" + "".join(f" {fmt(s[c]):>26}" for c in cols))
+        if "vs_nav2" in s:
+            lines.append(f"{'':<30} {'nav2':<8}" + "".join(f" {fmt(s['vs_nav2'][c]):>26}" for c in cols))
     lines.append(f"{len(ev.missions)} missions planned, {len(ev.failures)} failed; values are median [p10, p90] "
-                 "over missions, ratios against naive A*")
+                 "over missions, against naive A* (and the nav2 planner)")
     return "\n".join(lines)

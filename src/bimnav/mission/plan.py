@@ -14,6 +14,17 @@ The searches (:data:`bimnav.mission.registry.PLANNERS` names the variants):
 ``cost``
     Cost-aware A*: the repulsive potential enters the edge cost,
     ``length x (1 + alpha x U_rep)``, as Nav2's Smac 2D planner does; optimal for that cost.
+``budget``
+    The least-exposure path within the detour budget (:func:`bimnav.search.budget_astar`):
+    cost-aware A* on the exposure field ``sum c_i exp(-d_i / lambda)`` with its weight bisected
+    until the length bound binds.
+``nav2``
+    What a Nav2 integrator gets: Smac Planner 2D's travel cost
+    ``length x (1 + cost_travel_multiplier x cost / 252)`` on the inflation layer's costmap
+    (:class:`Nav2Params`), blind to what the objects are.
+
+Every planner searches the same configuration space: the robot radius and the keep-out zones
+(:mod:`bimnav.mission.safety`).
 """
 
 from __future__ import annotations
@@ -21,6 +32,7 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from typing import Any, Literal
 
 import numpy as np
@@ -32,9 +44,41 @@ from ..errors import InputError, NoPathError
 from ..fields import FieldParams, PotentialFields, build_fields, emitter_labels, mha_guides, object_coefficients
 from ..floorplan import clearance_map, configuration_space, mission_cells
 from ..grid import Grid
-from ..metrics import closest_approaches, path_metrics
+from ..metrics import closest_approaches, exposure_field, hazard_clearance, path_exposure_m, path_metrics
 from ..search import SearchResult
 from .registry import PlannerSpec, planner_spec
+from .safety import KeepOut, SafetyConfig, keep_out_constraint, keep_out_rows, keep_out_setting, object_margins
+
+
+class Nav2Params(Settings):
+    """Nav2's parameters for the ``nav2`` planner, defaults as a Nav2 integrator gets them.
+
+    ``inflation_radius_m`` 0.55 and ``cost_scaling_factor`` 3.0 are nav2_bringup's
+    ``params/nav2_params.yaml`` (the InflationLayer itself declares 0.55 and 10.0);
+    ``cost_travel_multiplier`` 2.0 is what nav2_smac_planner's ``smac_planner_2d.cpp`` declares.
+    The inscribed radius is the robot radius.
+    """
+
+    inflation_radius_m: float = Field(0.55, ge=0, le=50, description="Nav2 inflation_radius, m")
+    cost_scaling_factor: float = Field(3.0, ge=0, le=1000, description="Nav2 inflation cost_scaling_factor, 1/m")
+    cost_travel_multiplier: float = Field(2.0, ge=0, le=1000, description="Smac 2D cost_travel_multiplier")
+
+
+def inflation_costmap(clearance: np.ndarray, robot_radius: float, params: Nav2Params) -> np.ndarray:
+    """Nav2's inflation-layer costs from the distance to the nearest obstacle cell (metres).
+
+    254 on obstacles, 253 within the inscribed radius, ``252 exp(-cost_scaling_factor (d - r))``
+    out to ``inflation_radius``, 0 beyond (as ``InflationLayer::computeCost``).
+
+    Examples
+    --------
+    >>> inflation_costmap(np.array([[0.0, 0.1, 0.3, 1.0]]), 0.2, Nav2Params()).round(1).tolist()
+    [[254.0, 253.0, 186.7, 0.0]]
+    """
+    d = clearance.astype(np.float64)
+    cost = np.where(d <= params.inflation_radius_m, 252.0 * np.exp(-params.cost_scaling_factor * (d - robot_radius)), 0.0)
+    cost = np.where(d <= robot_radius, 253.0, cost)
+    return np.where(d <= 0, 254.0, cost)
 
 
 class SearchParams(Settings):
@@ -50,6 +94,10 @@ class SearchParams(Settings):
     allow_corner_cutting: bool = False
     max_expansions: int | None = Field(None, gt=0)
     time_budget_s: float | None = Field(None, gt=0)
+
+
+DEFAULT_MAX_DETOUR = 0.15
+"""The ``budget`` planner's detour budget when none is set."""
 
 
 @dataclass
@@ -73,6 +121,9 @@ class Plan:
     resolution: float
     field_params: FieldParams | None
     search_params: SearchParams
+    keep_out: list[dict[str, Any]] = dataclass_field(default_factory=list)
+    warnings: list[str] = dataclass_field(default_factory=list)
+    budget: dict[str, Any] | None = None
 
     @property
     def params(self) -> dict[str, Any]:
@@ -89,6 +140,9 @@ class Plan:
         out: dict[str, Any] = {"planner": self.planner}
         out.update({k: _round(v) for k, v in self.metrics.items()})
         out["closest_approach"] = self.closest
+        out["keep_out"] = self.keep_out
+        if self.budget is not None:
+            out.update({k: _round(v) for k, v in self.budget.items()})
         out["params"] = self.params
         return out
 
@@ -109,7 +163,11 @@ def check_robot_radius(robot_radius: float) -> float:
 def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float], *,
          planner: str | PlannerSpec = "mha", robot_radius: float = 0.2, dangers: Mapping[str, float] | None = None,
          field_params: FieldParams | None = None, search_params: SearchParams | None = None,
-         traversable: np.ndarray | None = None, clearance: np.ndarray | None = None) -> Plan:
+         traversable: np.ndarray | None = None, clearance: np.ndarray | None = None,
+         keep_out: Mapping[float | str, float] | None = None, max_detour: float | None = None,
+         safety: SafetyConfig | None = None, nav2: Nav2Params | None = None,
+         family_margins: Mapping[str, float] | None = None, constraint: KeepOut | None = None,
+         exposure: np.ndarray | None = None) -> Plan:
     """Plan one mission on a grid with one planner of the registry.
 
     Parameters
@@ -119,7 +177,7 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
     start_xy, goal_xy
         World (x, y) in metres.
     planner
-        A key of :data:`bimnav.mission.registry.PLANNERS` (``astar``, ``mha``, ``cost``, ...).
+        A key of :data:`bimnav.mission.registry.PLANNERS` (``astar``, ``mha``, ``cost``, ``budget``, ``nav2``, ...).
     robot_radius
         Metres; obstacles are inflated by it (configuration space).
     dangers
@@ -128,6 +186,19 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
     traversable, clearance
         Precomputed configuration space (for this ``robot_radius``) and real clearance map,
         to reuse across planners; a ``traversable`` of another shape is an error.
+    keep_out
+        Keep-out margins in metres from the robot's body: ``{0.8: 1.0}`` keeps every object of
+        danger >= 0.8 one metre away, ``{"Grinder": 2.0}`` a family; the strictest rule wins.
+        None: ``safety``'s rules (default: :data:`bimnav.mission.safety.DEFAULT_KEEP_OUT`);
+        ``{}``: none.
+    max_detour
+        The ``budget`` planner's detour budget (default ``safety.max_detour``, else 0.15).
+    safety, nav2
+        The safety settings and the ``nav2`` planner's Nav2 parameters.
+    family_margins
+        ``{family: metres}`` from the danger file's ``keep_out_m``.
+    constraint, exposure
+        The mission's keep-out constraint and exposure field, to reuse across planners.
 
     Raises
     ------
@@ -150,16 +221,27 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
     robot_radius = check_robot_radius(robot_radius)
     fp = field_params if field_params is not None else FieldParams()
     sp = search_params if search_params is not None else SearchParams()
+    cfg = safety if safety is not None else SafetyConfig()
+    if keep_out is not None:
+        cfg = SafetyConfig.checked({**cfg.model_dump(), **keep_out_setting(keep_out)})
     if clearance is None:
         clearance = clearance_map(grid.walkable, grid.resolution)
     if traversable is None:
         traversable = configuration_space(clearance, robot_radius, grid.walkable)
     elif traversable.shape != grid.shape:
         raise InputError(f"traversable mask of shape {traversable.shape} for a grid of shape {grid.shape}")
-    start, goal = mission_cells(grid, traversable, start_xy, goal_xy, sp.allow_corner_cutting)
+    start0, goal0 = mission_cells(grid, traversable, start_xy, goal_xy, sp.allow_corner_cutting)
+    assessed = object_coefficients(grid, dict(dangers or {}), fp.default_danger, fp.boundary_danger)
+    if exposure is None:
+        exposure = exposure_field(grid, assessed, fp.decay_m)
+    if constraint is None:
+        constraint = keep_out_constraint(grid, traversable, object_margins(grid, assessed, cfg, family_margins),
+                                         robot_radius, start0, goal0, allow_corner_cutting=sp.allow_corner_cutting,
+                                         tolerance_m=cfg.relax_tolerance_m)
+    region, start, goal = constraint.region, constraint.start, constraint.goal
     if not spec.smoothing:
         fp = fp.model_copy(update={"smoothing_sigma_m": 0.0})
-    if spec.search == "cost":  # cost-aware A* reads only the repulsive potential: skip the walking distance
+    if spec.search in ("cost", "budget", "nav2"):  # they read only the repulsive potential: skip the walk
         fp = fp.model_copy(update={"attraction": "euclidean"})
     coefficients = object_coefficients(grid, dangers if spec.danger_weighted else None, fp.default_danger,
                                        fp.boundary_danger)
@@ -167,29 +249,60 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
                                   time_budget_s=sp.time_budget_s)
     t0 = time.perf_counter()
     fields = None
+    budget = None
     if spec.search == "astar":
-        result = search.astar(traversable, start, goal, heuristic=sp.heuristic, **common)
+        result = search.astar(region, start, goal, heuristic=sp.heuristic, **common)
+    elif spec.search == "budget":
+        f = max_detour if max_detour is not None else (cfg.max_detour if cfg.max_detour is not None
+                                                       else DEFAULT_MAX_DETOUR)
+        b = search.budget_astar(region, start, goal, exposure, f, iterations=cfg.budget_iterations,
+                                heuristic=sp.heuristic, **common)
+        result = b.result
+        ends = len_cells(constraint.exit_path) + len_cells(constraint.entry_path)
+        budget = {"max_detour": float(f), "weight": b.weight, "shortest_m": (b.shortest + ends) * grid.resolution,
+                  "exposure_lower_bound": (b.lower_bound * grid.resolution
+                                           + (path_exposure_m(constraint.exit_path, exposure, grid.resolution)
+                                              + path_exposure_m(constraint.entry_path, exposure, grid.resolution))),
+                  "budget_searches": b.searches}
+    elif spec.search == "nav2":
+        n2 = nav2 if nav2 is not None else Nav2Params()
+        costmap = inflation_costmap(clearance, robot_radius, n2)
+        result = search.cost_astar(region, start, goal, np.minimum(costmap, 252.0) / 252.0,
+                                   alpha=n2.cost_travel_multiplier, heuristic=sp.heuristic, **common)
     else:
         fields = build_fields(emitter_labels(grid), goal, coefficients, grid.resolution, fp,
-                              walkable=traversable, allow_corner_cutting=sp.allow_corner_cutting)
+                              walkable=region, allow_corner_cutting=sp.allow_corner_cutting)
         if spec.search == "mha":
-            result = search.mhastar(traversable, start, goal,
+            result = search.mhastar(region, start, goal,
                                     heuristics=mha_guides(fields, start, grid.resolution, sp.apf_weight),
                                     w1=sp.w1, w2=sp.w2, variant=sp.variant, anchor_heuristic=sp.anchor, **common)
         else:
-            result = search.cost_astar(traversable, start, goal, fields.repulsive_smoothed, alpha=sp.alpha,
+            result = search.cost_astar(region, start, goal, fields.repulsive_smoothed, alpha=sp.alpha,
                                        heuristic=sp.heuristic, **common)
     elapsed = time.perf_counter() - t0
     if not result.found:
         why = {"max_expansions": "the expansion limit was reached", "time_budget": "the time budget ran out"}
         raise NoPathError(f"{spec.key}: no path found ({why.get(result.status, 'the goal is unreachable')})",
                           "raise --max-expansions / --time-budget, or check doors and the robot radius")
-    metrics = path_metrics(grid, result.path, clearance)
+    path = constraint.join(result.path)
+    waypoints = grid.cell_to_world(path)
+    metrics = path_metrics(grid, path, clearance)
+    metrics.update({"exposure": path_exposure_m(path, exposure, grid.resolution),
+                    "hazard_clearance_m": hazard_clearance(grid, path, assessed)})
+    if budget is not None:
+        metrics["detour"] = metrics["path_length_m"] / budget["shortest_m"] - 1.0 if budget["shortest_m"] else 0.0
     metrics.update({"expansions": int(result.expansions), "time_s": elapsed, "search_time_s": float(result.time_s),
                     "bound": float(result.bound), "cost": float(result.cost)})
-    return Plan(planner=spec.key, label=spec.label, path=result.path, waypoints=grid.cell_to_world(result.path),
+    return Plan(planner=spec.key, label=spec.label, path=path, waypoints=waypoints,
                 metrics=metrics,
-                closest=closest_approaches(grid, result.path, [i for i in coefficients if i < len(grid.objects)],
+                closest=closest_approaches(grid, path, [i for i in coefficients if i < len(grid.objects)],
                                            coefficients),
                 fields=fields, coefficients=coefficients, search=result, robot_radius=robot_radius,
-                resolution=grid.resolution, field_params=None if spec.search == "astar" else fp, search_params=sp)
+                resolution=grid.resolution, field_params=None if spec.search in ("astar", "budget", "nav2") else fp,
+                search_params=sp, keep_out=keep_out_rows(grid, waypoints, constraint),
+                warnings=list(constraint.warnings), budget=budget)
+
+
+def len_cells(path: np.ndarray) -> float:
+    """Length in cells of a cell path (0 for one cell)."""
+    return search.path_length(path)

@@ -12,7 +12,7 @@ from typing import Literal
 
 from ..errors import InputError
 
-Search = Literal["astar", "mha", "cost"]
+Search = Literal["astar", "mha", "cost", "budget", "nav2"]
 
 
 @dataclass(frozen=True)
@@ -26,7 +26,8 @@ class PlannerSpec:
     label
         The row label in tables, figures and explanations.
     search
-        ``astar`` (no field), ``mha`` (Multi-Heuristic A*) or ``cost`` (cost-aware A*).
+        ``astar`` (no field), ``mha`` (Multi-Heuristic A*), ``cost`` (cost-aware A*), ``budget``
+        (least exposure within a detour budget) or ``nav2`` (Nav2's inflation costmap and Smac 2D cost).
     smoothing
         Whether the field keeps its Gaussian smoothing (``False`` sets sigma to 0).
     danger_weighted
@@ -47,6 +48,8 @@ PLANNERS: dict[str, PlannerSpec] = {s.key: s for s in (
     PlannerSpec("mha_smoothed", "MHA* with smoothing", "mha", True, False),
     PlannerSpec("mha", "Danger-weighted MHA*", "mha", True, True),
     PlannerSpec("cost", "Cost-aware A*", "cost", True, True),
+    PlannerSpec("budget", "Least exposure within budget", "budget", False, True),
+    PlannerSpec("nav2", "Nav2 Smac 2D (inflation)", "nav2", False, False),
 )}
 """Every planner, by key."""
 
@@ -56,7 +59,7 @@ BASELINE = "astar"
 PAPER_PLANNERS: tuple[str, ...] = ("astar", "mha_unsmoothed", "mha_smoothed", "mha")
 """The rows of the paper's Table 1, in its order."""
 
-COMPARE_PLANNERS: tuple[str, ...] = (*PAPER_PLANNERS, "cost")
+COMPARE_PLANNERS: tuple[str, ...] = (*PAPER_PLANNERS, "cost", "nav2")
 """What ``compare`` and ``evaluate`` run by default."""
 
 
@@ -70,7 +73,7 @@ def planner_spec(key: str) -> PlannerSpec:
     >>> planner_spec("dijkstra")
     Traceback (most recent call last):
     ...
-    bimnav.errors.InputError: unknown planner 'dijkstra' (choose from astar, mha_unsmoothed, mha_smoothed, mha, cost)
+    bimnav.errors.InputError: unknown planner 'dijkstra' (choose from astar, mha_unsmoothed, mha_smoothed, mha, cost, budget, nav2)
     """
     try:
         return PLANNERS[key]

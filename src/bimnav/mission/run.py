@@ -23,8 +23,12 @@ from ..io import load
 from ..scene import Family, Scene
 from ..semantics import AssessorWarning, Danger, assess
 from .config import MissionConfig
+from ..fields import object_coefficients
+from ..floorplan import mission_cells
+from ..metrics import exposure_field
 from .plan import Plan, plan
 from .registry import planner_spec
+from .safety import KeepOut, keep_out_constraint, object_margins
 
 Progress = Callable[[str], None]
 
@@ -63,6 +67,20 @@ class Floor:
     dangers: list[Danger]
     warnings: list[str] = field(default_factory=list)
     model: str = ""
+    exposure: np.ndarray | None = None  # sum c_i exp(-d_i / decay) per cell, assessed dangers (exposure_field)
+
+    @property
+    def family_margins(self) -> dict[str, float]:
+        """``{family: keep_out_m}`` of the families whose danger record sets one (manual danger file)."""
+        return {d.family: float(d.keep_out_m) for d in self.dangers if getattr(d, "keep_out_m", None) is not None}
+
+    def exposure_field(self) -> np.ndarray:
+        """The exposure field of this floor (computed once)."""
+        if self.exposure is None:
+            coeffs = object_coefficients(self.grid, self.danger_of, self.config.fields.default_danger,
+                                         self.config.fields.boundary_danger)
+            self.exposure = exposure_field(self.grid, coeffs, self.config.fields.decay_m)
+        return self.exposure
 
     @property
     def danger_of(self) -> dict[str, float]:
@@ -210,12 +228,26 @@ def prepare_floor(model: str | Path | Scene, config: MissionConfig | None = None
                  families=families, dangers=dangers, warnings=warned, model=name)
 
 
+def mission_constraint(floor: Floor, start: tuple[float, float], goal: tuple[float, float],
+                       config: MissionConfig | None = None) -> KeepOut:
+    """The keep-out constraint of one start/goal on a prepared floor (shared by every planner)."""
+    config = config or floor.config
+    s, g = mission_cells(floor.grid, floor.traversable, start, goal, config.search.allow_corner_cutting)
+    coeffs = object_coefficients(floor.grid, floor.danger_of, config.fields.default_danger,
+                                 config.fields.boundary_danger)
+    margins = object_margins(floor.grid, coeffs, config.safety, floor.family_margins)
+    return keep_out_constraint(floor.grid, floor.traversable, margins, config.robot.radius_m, s, g,
+                               allow_corner_cutting=config.search.allow_corner_cutting,
+                               tolerance_m=config.safety.relax_tolerance_m)
+
+
 def plan_floor(floor: Floor, start: tuple[float, float], goal: tuple[float, float],
                config: MissionConfig | None = None, progress: Progress | None = None) -> list[Plan]:
     """Run the config's planners (baseline first) on one start/goal of a prepared floor.
 
     ``config`` defaults to the floor's; one with another robot radius or floor is an error
-    (the floor was cut and inflated for its own).
+    (the floor was cut and inflated for its own). Every planner searches the same keep-out
+    constraint; each plan's ``detour`` is its length over the shortest path that keeps it.
     """
     config = config or floor.config
     if config.robot != floor.config.robot or config.floor != floor.config.floor:
@@ -223,13 +255,23 @@ def plan_floor(floor: Floor, start: tuple[float, float], goal: tuple[float, floa
                          "prepare_floor() again with the new config")
     say = progress or _quiet
     dangers = floor.danger_of
+    constraint = mission_constraint(floor, start, goal, config)
+    common: dict[str, Any] = dict(robot_radius=config.robot.radius_m, dangers=dangers, field_params=config.fields,
+                                  search_params=config.search, traversable=floor.traversable,
+                                  clearance=floor.clearance, safety=config.safety, nav2=config.nav2,
+                                  family_margins=floor.family_margins, constraint=constraint,
+                                  exposure=floor.exposure_field())
     plans = []
     for key in config.planner_keys:
         spec = planner_spec(key)
         say(f"planning with {spec.label}")
-        plans.append(plan(floor.grid, start, goal, planner=spec, robot_radius=config.robot.radius_m,
-                          dangers=dangers, field_params=config.fields, search_params=config.search,
-                          traversable=floor.traversable, clearance=floor.clearance))
+        plans.append(plan(floor.grid, start, goal, planner=spec, **common))
+    shortest = next((p for p in plans if p.planner == "astar"), None)
+    if shortest is None:
+        shortest = plan(floor.grid, start, goal, planner="astar", **common)
+    length = shortest.metrics["path_length_m"]
+    for p in plans:
+        p.metrics["detour"] = p.metrics["path_length_m"] / length - 1.0 if length else 0.0
     return plans
 
 

@@ -14,5 +14,6 @@ from .costaware import cost_astar
 from .geodesic import geodesic_distance
 from .mhastar import mhastar
 from .result import SearchResult, path_length
+from .budget import BudgetResult, budget_astar, path_exposure, tradeoff_sweep
 
-__all__ = ["SearchResult", "astar", "cost_astar", "geodesic_distance", "mhastar", "path_length"]
+__all__ = ["BudgetResult", "SearchResult", "budget_astar", "path_exposure", "tradeoff_sweep", "astar", "cost_astar", "geodesic_distance", "mhastar", "path_length"]

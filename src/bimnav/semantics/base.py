@@ -41,6 +41,8 @@ class Danger(BaseModel):
     evidence: str | None = Field(default=None, description="how the value was found: exact, fuzzy, class, unknown, "
                                                             "llm, fused, manual, model")
     samples: int = 0
+    keep_out_m: float | None = Field(default=None, ge=0.0, le=50.0, description="keep-out margin set for the family "
+                                                                          "(manual danger file), m")
     agreement: float | None = Field(default=None, ge=0.0, le=1.0, description="how much the LLM samples agree")
 
     def as_dict(self) -> dict[str, Any]:
@@ -62,6 +64,7 @@ class Rating:
     low: float | None = None  # credible interval of the rating, when the backend knows one
     high: float | None = None
     evidence: str | None = None  # exact, fuzzy, class, unknown (rules); llm; manual
+    keep_out_m: float | None = None  # a keep-out margin the backend sets for the family (manual file)
 
 
 @runtime_checkable

@@ -3,7 +3,7 @@
 Three forms are accepted::
 
     Chair: 0.7                          # family: danger
-    Grinder: {danger: 0.9, reason: Spinning disc.}
+    Grinder: {danger: 0.9, reason: Spinning disc., keep_out_m: 1.5}   # and a keep-out margin, m
     - {family: Forklift, danger: 1.0, reason: Busy aisle.}   # a list of records
 
 Family names match exactly first, then ignoring case, spaces and punctuation.
@@ -46,10 +46,16 @@ def _entry(family: Any, spec: Any, path: Path) -> tuple[str, Rating]:
                              hint="write e.g. {danger: 0.7, reason: ...}")
         danger = _value(name, spec["danger"], path)
         reason = spec.get("reason")
+        keep_out = spec.get("keep_out_m")
+        if keep_out is not None and (isinstance(keep_out, bool) or not isinstance(keep_out, (int, float))
+                                     or not 0.0 <= float(keep_out) <= 50.0):
+            raise InputError(f"Manual keep_out_m for family {name!r} in {path.name} is {keep_out!r}, "
+                             "not a number of metres in [0, 50].", hint="write e.g. {danger: 0.9, keep_out_m: 1.0}")
     else:
         danger = _value(name, spec, path)
+        keep_out = None
     text = str(reason).strip() if reason else f"Set by hand in {path.name}."
-    return name, Rating(danger=danger, reason=text)
+    return name, Rating(danger=danger, reason=text, keep_out_m=None if keep_out is None else float(keep_out))
 
 
 def load_manual(path: str | Path) -> dict[str, Rating]:

@@ -183,7 +183,7 @@ def assess(families: Sequence[Family], assessor: str = "rules", *, context: str 
                 danger, floor_applied = match.floor, True
         dangers.append(Danger(family=f.key, ifc_class=f.ifc_class, count=f.count, danger=danger, reason=reason,
                               source=source, model=model, cached=cached, raw=r.raw, floor_applied=floor_applied,
-                              rating=danger))
+                              rating=danger, keep_out_m=getattr(r, "keep_out_m", None)))
     scales = normalize_scales([d.danger for d in dangers], normalize)
     for d, s in zip(dangers, scales):
         d.danger = float(s)

@@ -1,0 +1,178 @@
+"""The least-exposure path within a detour budget: cost-aware A* with the weight of the danger term bisected.
+
+For a weight ``w`` cost-aware A* returns a path minimising ``L + w * X`` (``L`` its length,
+``X = sum(step_length * cost[entered cell])`` its exposure), optimally. Every such path is on
+the lower convex hull of the (length, exposure) trade-off, and its length grows with ``w``.
+:func:`budget_astar` looks for the largest ``w`` whose path still fits ``(1 + max_detour)``
+times the shortest path, by bisection on ``log w``. The length bound holds for every result
+(``w = 0`` is the shortest path itself); the exposure is optimal up to ``gap``: a path of the
+bracketing infeasible weight ``w_hi`` is optimal for ``L + w_hi X`` and longer than the
+budget, so no path within the budget has less exposure than that path's (the bound reported).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError
+from .astar import astar
+from .costaware import cost_astar
+from .result import SearchResult
+
+W_MIN = 1e-2
+"""The smallest positive weight tried (below it the path is a shortest path with the least exposure)."""
+W_MAX = 1e4
+"""The largest weight tried (above it length hardly counts)."""
+
+
+def path_exposure(path: np.ndarray, cost: np.ndarray, diagonal_cost: float = math.sqrt(2)) -> float:
+    """``sum(step_length * cost[entered cell])`` along a cell path, in cells (what cost-aware A* adds up).
+
+    Examples
+    --------
+    >>> c = np.array([[0.0, 1.0, 2.0]])
+    >>> path_exposure(np.array([[0, 0], [0, 1], [0, 2]]), c)
+    3.0
+    """
+    p = np.asarray(path, dtype=np.int64).reshape(-1, 2)
+    if len(p) < 2:
+        return 0.0
+    step = np.abs(np.diff(p, axis=0))
+    lengths = np.where((step[:, 0] == 1) & (step[:, 1] == 1), diagonal_cost, 1.0)
+    return float((lengths * np.asarray(cost, dtype=np.float64)[p[1:, 0], p[1:, 1]]).sum())
+
+
+@dataclass
+class BudgetResult:
+    """What :func:`budget_astar` found.
+
+    Attributes
+    ----------
+    result
+        The chosen search result (length within the budget).
+    weight
+        The weight of the danger term it was found with (0: the shortest path).
+    shortest
+        Length in cells of the shortest path (same walkable mask).
+    exposure
+        Its exposure (cells x cost).
+    lower_bound
+        No path within the budget has less exposure than this (the exposure of the bracketing
+        infeasible weight's path; equal to ``exposure`` when the bisection closed or the
+        least-exposure path fits).
+    searches
+        Searches run (the shortest path included).
+    trace
+        ``(weight, length, exposure)`` of every search, in order.
+    """
+
+    result: SearchResult
+    weight: float
+    shortest: float
+    exposure: float
+    lower_bound: float
+    searches: int
+    trace: list[tuple[float, float, float]] = field(default_factory=list)
+
+    @property
+    def gap(self) -> float:
+        """``exposure - lower_bound``: how far from the least exposure within the budget it may be."""
+        return max(0.0, self.exposure - self.lower_bound)
+
+
+def budget_astar(walkable: Any, start: tuple[int, int], goal: tuple[int, int], cost: Any, max_detour: float, *,
+                 iterations: int = 6, rel_tol: float = 0.01, heuristic: str = "euclidean",
+                 allow_corner_cutting: bool = False, shortest: SearchResult | None = None,
+                 max_expansions: int | None = None, time_budget_s: float | None = None) -> BudgetResult:
+    """The least-exposure path whose length is at most ``(1 + max_detour)`` x the shortest.
+
+    Parameters
+    ----------
+    walkable, start, goal
+        As for :func:`bimnav.search.astar`.
+    cost
+        Per-cell exposure rate (>= 0), e.g. ``sum c_i exp(-d_i / lambda)``.
+    max_detour
+        The budget as a fraction (0.2: at most 20 % longer than the shortest path).
+    iterations
+        Bisection steps on ``log w`` after the two end points (at most ``2 + iterations``
+        searches besides the shortest path).
+    rel_tol
+        Stop early once the exposure is within this fraction of the lower bound.
+    shortest
+        The shortest path's result if already known (saves one search).
+
+    Examples
+    --------
+    >>> free = np.ones((5, 9), bool)
+    >>> danger = np.zeros((5, 9)); danger[2, 3:6] = 5.0; danger[1:4, 4] = 5.0
+    >>> b = budget_astar(free, (2, 0), (2, 8), danger, 0.5)
+    >>> b.result.length <= 1.5 * b.shortest, b.exposure < path_exposure(astar(free, (2, 0), (2, 8)).path, danger)
+    (True, True)
+    """
+    f = float(max_detour)
+    if not (math.isfinite(f) and f >= 0):
+        raise InputError(f"max_detour must be a finite fraction >= 0, got {max_detour!r}")
+    rate = np.asarray(cost, dtype=np.float64)
+    common: dict[str, Any] = dict(heuristic=heuristic, allow_corner_cutting=allow_corner_cutting,
+                                  max_expansions=max_expansions, time_budget_s=time_budget_s)
+    base = shortest if shortest is not None else astar(walkable, start, goal, **common)
+    searches = 0 if shortest is not None else 1
+    if not base.found:
+        return BudgetResult(base, 0.0, math.inf, math.inf, math.inf, searches)
+    limit = (1.0 + f) * base.length * (1 + 1e-12) + 1e-9
+    trace = [(0.0, base.length, path_exposure(base.path, rate))]
+
+    def run(w: float) -> tuple[SearchResult, float]:
+        nonlocal searches
+        searches += 1
+        r = cost_astar(walkable, start, goal, rate, alpha=w, **common)
+        x = path_exposure(r.path, rate) if r.found else math.inf
+        trace.append((w, r.length, x))
+        return r, x
+
+    best, best_x, best_w = base, trace[0][2], 0.0
+    hi_r, hi_x = run(W_MAX)
+    if hi_r.found and hi_r.length <= limit:
+        return BudgetResult(hi_r, W_MAX, base.length, hi_x, hi_x, searches, trace)
+    lo_w, hi_w, bound = W_MIN, W_MAX, hi_x if hi_r.found else 0.0
+    r, x = run(lo_w)
+    if r.found and r.length <= limit:
+        best, best_x, best_w = r, x, lo_w
+    else:  # even the least-exposure tie-break among near-shortest paths is too long: keep the shortest
+        return BudgetResult(best, best_w, base.length, best_x, min(x, best_x), searches, trace)
+    for _ in range(iterations):
+        if best_x - bound <= rel_tol * max(best_x, 1e-12):
+            break
+        w = math.sqrt(lo_w * hi_w)
+        r, x = run(w)
+        if r.found and r.length <= limit:
+            lo_w = w
+            if x <= best_x:
+                best, best_x, best_w = r, x, w
+        else:
+            hi_w, bound = w, x
+    return BudgetResult(best, best_w, base.length, best_x, min(bound, best_x), searches, trace)
+
+
+def tradeoff_sweep(walkable: Any, start: tuple[int, int], goal: tuple[int, int], cost: Any, *,
+                   weights: Any = None, heuristic: str = "euclidean",
+                   allow_corner_cutting: bool = False) -> list[tuple[float, SearchResult, float]]:
+    """``(weight, result, exposure)`` of cost-aware A* for each weight (default: 0 and 14 from 0.01 to 10^4).
+
+    Each result is optimal for ``length + weight x exposure``: points of the lower convex hull of
+    the length/exposure front.
+    """
+    rate = np.asarray(cost, dtype=np.float64)
+    ws = [0.0, *np.geomspace(W_MIN, W_MAX, 14).tolist()] if weights is None else [float(w) for w in weights]
+    out = []
+    for w in ws:
+        r = (astar(walkable, start, goal, heuristic=heuristic, allow_corner_cutting=allow_corner_cutting) if w == 0
+             else cost_astar(walkable, start, goal, rate, alpha=w, heuristic=heuristic,
+                             allow_corner_cutting=allow_corner_cutting))
+        out.append((w, r, path_exposure(r.path, rate) if r.found else math.inf))
+    return out
