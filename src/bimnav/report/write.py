@@ -40,9 +40,16 @@ def build_report(result: MissionResult) -> dict[str, Any]:
         "mission": {k: mission[k] for k in ("start", "goal", "robot_radius_m") if k in mission},
         "grid": {"resolution_m": grid.resolution, "origin": list(grid.origin), "shape": list(grid.shape)},
     }
-    for key in ("planner", "path_length_m", "ado_m", "min_clearance_m", "expansions", "time_s", "bound", "cost",
-                "cells", "closest_approach", "params"):
-        report[key] = top.get(key)
+    for key in ("planner", "path_length_m", "ado_m", "min_clearance_m", "exposure", "hazard_clearance_m", "detour",
+                "max_detour", "weight", "expansions", "time_s", "bound", "cost", "cells", "closest_approach",
+                "keep_out", "params"):
+        if key in top:
+            report[key] = top.get(key)
+    safety = result.config.safety
+    report["safety"] = {"keep_out_rules": [{"danger": d, "metres": m} for d, m in safety.keep_out],
+                        "keep_out_families": [{"family": f, "metres": m} for f, m in safety.keep_out_families],
+                        "max_detour": safety.max_detour}
+    report["warnings"] = sorted({w for p in plans for w in p.warnings})
     report["results"] = results
     report["families"] = result.floor.danger_rows
     return report
