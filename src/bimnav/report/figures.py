@@ -238,3 +238,60 @@ def evaluation_figure(ev) -> plt.Figure:
     ax.legend(fontsize=8, frameon=False)
     fig.tight_layout()
     return fig
+
+
+def tradeoff_figure(grid: Grid, front: Sequence[Any], coefficients: Mapping[int, float],
+                    marks: Sequence[tuple[str, float, float, str]] = (), title: str = "") -> plt.Figure:
+    """Left: the length/exposure front coloured by detour, with marked plans ``(label, length, exposure,
+    marker)``; right: the front's paths over the floor plan, coloured by detour."""
+    import matplotlib.cm as cm
+    from matplotlib.colors import Normalize
+
+    rows, cols = grid.shape
+    aspect = cols / max(rows, 1)
+    fig, (ax, pax) = plt.subplots(1, 2, figsize=(min(20.0, 7.0 + 6.0 * max(1.0, aspect)), 6.4),
+                                  gridspec_kw={"width_ratios": [1.0, max(1.0, aspect)]})
+    detours = np.array([100 * p.detour for p in front]) if front else np.zeros(1)
+    norm = Normalize(vmin=0.0, vmax=max(1.0, float(detours.max())))
+    cmap = plt.get_cmap("viridis")
+    L = [p.length_m for p in front]
+    X = [p.exposure for p in front]
+    ax.plot(L, X, "-", color="#999999", lw=1, zorder=1)
+    ax.scatter(L, X, c=detours, cmap=cmap, norm=norm, s=46, zorder=2, edgecolor="k", linewidth=0.5)
+    span_l = (max(L) - min(L)) or 1.0 if front else 1.0
+    span_x = (max(X) - min(X)) or 1.0 if front else 1.0
+    last = None
+    for p in front:  # label a point only where it does not crowd the last label
+        at = (p.length_m / span_l, p.exposure / span_x)
+        if last is not None and np.hypot(at[0] - last[0], at[1] - last[1]) < 0.12:
+            continue
+        last = at
+        hz = "" if p.hazard_clearance_m is None else f"\nhazard {p.hazard_clearance_m:.2f} m"
+        ax.annotate(f"+{100 * p.detour:.1f}%{hz}", (p.length_m, p.exposure), textcoords="offset points",
+                    xytext=(6, 4), fontsize=7, color="#333333")
+    mark_colours = ("#d62728", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2")
+    for k, (label, length, exposure, marker) in enumerate(marks):
+        ax.scatter([length], [exposure], marker=marker, s=150, facecolor="none",
+                   edgecolor=mark_colours[k % len(mark_colours)], lw=1.8, zorder=3, label=label)
+    ax.set_xlabel("path length (m)")
+    ax.set_ylabel("danger exposure (m)  = ∫ Σ c_i exp(-d_i/λ) ds")
+    ax.set_title("trade-off front: each point is optimal for length + w·exposure", fontsize=9)
+    ax.grid(alpha=0.3)
+    if marks:
+        ax.legend(fontsize=8, loc="upper right")
+    fig.colorbar(cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, label="detour over the shortest path (%)")
+    draw_objects_by_danger(pax, grid, coefficients)
+    for p in sorted(front, key=lambda p: -p.detour):
+        wp = p.waypoints
+        pax.plot(wp[:, 0], wp[:, 1], "-", color=cmap(norm(100 * p.detour)), lw=1.8)
+    if front:
+        wp = front[0].waypoints
+        pax.plot(*wp[0], "o", color="#2ca02c", ms=8, label="start")
+        pax.plot(*wp[-1], "*", color="#d62728", ms=12, label="goal")
+        pax.legend(fontsize=8, loc="upper right")
+    danger_legend(pax, grid, coefficients)
+    pax.set_title("the front's paths, coloured by detour; objects by danger", fontsize=9)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig
