@@ -20,8 +20,8 @@ def corridor():
     return scene, bimnav.floorplan(scene), scene.metadata["missions"][0]
 
 
-def run_planners(grid, m, keys):
-    return [bimnav.plan(grid, m["start"], m["goal"], planner=k, dangers=DANGERS) for k in keys]
+def run_planners(grid, m, keys, **kw):
+    return [bimnav.plan(grid, m["start"], m["goal"], planner=k, dangers=DANGERS, **kw) for k in keys]
 
 
 def test_every_planner_reaches_the_goal_within_its_bound(corridor):
@@ -70,7 +70,9 @@ def test_plans_stay_off_obstacles_in_configuration_space(corridor):
 
 def test_smoothing_and_danger_weighting_keep_farther_from_objects(corridor):
     _, grid, m = corridor
-    plans = {p.planner: p for p in run_planners(grid, m, ("astar", "mha_smoothed", "mha"))}
+    # the paper's comparison: no keep-out margins (the default policy already keeps naive A* 0.5 m
+    # from the grinder, see tests/core/test_safety.py)
+    plans = {p.planner: p for p in run_planners(grid, m, ("astar", "mha_smoothed", "mha"), keep_out={})}
     smooth, naive_m = plans["mha_smoothed"].metrics, plans["astar"].metrics
     assert smooth["ado_m"] >= 1.2 * naive_m["ado_m"]
     assert smooth["path_length_m"] <= 1.05 * naive_m["path_length_m"]

@@ -41,6 +41,9 @@ def run(args: argparse.Namespace) -> int:
     scenario: dict[str, dict[str, object]] = {"robot": {"radius_m": mission["robot_radius"]}}
     if config.floor.storey is None:
         scenario["floor"] = {"storey": mission["storey"]}
+    if not hasattr(args, "keep_out") and "keep_out" not in config.safety.model_fields_set:
+        # the paper's experiment has no keep-out margins; --keep-out D=M adds them
+        scenario["safety"] = {"keep_out": ()}
     if config.danger.context is None and mission.get("context"):
         scenario["danger"] = {"context": mission["context"]}
     config = config.with_(**scenario)
