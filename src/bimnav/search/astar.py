@@ -114,11 +114,15 @@ def run_astar(
     time_budget_s: float | None,
     multiplier: np.ndarray | None,
     planner: str,
+    heuristic_table: np.ndarray | None = None,
 ) -> SearchResult:
     """Validate, drive the A* kernel, and package the result.
 
     ``multiplier`` (already padded and flattened) scales the cost of a step into
-    each cell; ``None`` for plain geometric costs.
+    each cell; ``None`` for plain geometric costs. ``heuristic_table`` (with
+    ``heuristic="geodesic"``) is :func:`geodesic_distance` of ``walkable`` from ``goal``,
+    computed once for several searches to the same goal (2-D, or already padded by one
+    ``inf`` cell and flattened as :func:`padded_flat` lays the grid out).
     """
     t0 = time.perf_counter()
     mask = as_walkable(walkable)
@@ -135,7 +139,17 @@ def run_astar(
             bound=1.0, found=True, status="ok", time_s=time.perf_counter() - t0, planner=planner,
         )  # fmt: skip
     table = _NO_TABLE
-    if geodesic:
+    if geodesic and heuristic_table is not None:  # a walking distance to this goal computed once by the caller
+        at_start = (heuristic_table[flat_index(start_rc, mask.shape[1] + 2)] if heuristic_table.ndim == 1
+                    else heuristic_table[start_rc])
+        if math.isinf(at_start):
+            return SearchResult(
+                path=np.zeros((0, 2), np.int64), length=math.inf, cost=math.inf, expansions=0, bound=1.0,
+                found=False, status="no_path", time_s=time.perf_counter() - t0, planner=planner,
+            )  # fmt: skip
+        table = (heuristic_table if heuristic_table.ndim == 1  # already padded and flattened
+                 else np.pad(heuristic_table, 1, constant_values=np.inf).ravel())
+    elif geodesic:
         walk = geodesic_distance(mask, goal_rc, diagonal_cost=diag, allow_corner_cutting=bool(allow_corner_cutting))
         if math.isinf(walk[start_rc]):  # the walking distance already shows the goal out of reach
             return SearchResult(

@@ -4,10 +4,14 @@ For a weight ``w`` cost-aware A* returns a path minimising ``L + w * X`` (``L`` 
 ``X = sum(step_length * cost[entered cell])`` its exposure), optimally. Every such path is on
 the lower convex hull of the (length, exposure) trade-off, and its length grows with ``w``.
 :func:`budget_astar` looks for the largest ``w`` whose path still fits ``(1 + max_detour)``
-times the shortest path, by bisection on ``log w``. The length bound holds for every result
-(``w = 0`` is the shortest path itself); the exposure is optimal up to ``gap``: a path of the
-bracketing infeasible weight ``w_hi`` is optimal for ``L + w_hi X`` and longer than the
-budget, so no path within the budget has less exposure than that path's (the bound reported).
+times the shortest path. It brackets the budget between a feasible point (first the shortest
+path, ``w = 0``) and an infeasible one (the first of ``w0, 10 w0, ...`` whose path is too long,
+``w0`` making length and exposure equal on the shortest path) and searches at the weight where the
+two cost the same (the slope of their chord; a bisection of the hull, which needs far fewer
+searches than bisecting ``log w``): the search finds a hull point between them, which replaces
+one end, or proves the chord an edge of the hull. The length bound holds for every result;
+the exposure is optimal up to ``gap``: no path within the budget has less exposure than the
+hull edge at the budget's length (or, if the search stopped first, than the infeasible end).
 """
 
 from __future__ import annotations
@@ -20,11 +24,14 @@ import numpy as np
 
 from ..errors import InputError
 from .astar import astar
+from ._common import as_walkable, padded_values, per_cell_array
+from .astar import run_astar
 from .costaware import cost_astar
+from .geodesic import geodesic_distance
 from .result import SearchResult
 
 W_MIN = 1e-2
-"""The smallest positive weight tried (below it the path is a shortest path with the least exposure)."""
+"""The smallest positive weight of the trade-off sweep."""
 W_MAX = 1e4
 """The largest weight tried (above it length hardly counts)."""
 
@@ -85,7 +92,7 @@ class BudgetResult:
 
 
 def budget_astar(walkable: Any, start: tuple[int, int], goal: tuple[int, int], cost: Any, max_detour: float, *,
-                 iterations: int = 6, rel_tol: float = 0.01, heuristic: str = "euclidean",
+                 iterations: int = 6, rel_tol: float = 0.02, heuristic: str = "geodesic",
                  allow_corner_cutting: bool = False, shortest: SearchResult | None = None,
                  max_expansions: int | None = None, time_budget_s: float | None = None) -> BudgetResult:
     """The least-exposure path whose length is at most ``(1 + max_detour)`` x the shortest.
@@ -99,10 +106,14 @@ def budget_astar(walkable: Any, start: tuple[int, int], goal: tuple[int, int], c
     max_detour
         The budget as a fraction (0.2: at most 20 % longer than the shortest path).
     iterations
-        Bisection steps on ``log w`` after the two end points (at most ``2 + iterations``
-        searches besides the shortest path).
+        Chord steps after the two end points (at most ``1 + iterations`` searches besides the
+        shortest path).
     rel_tol
         Stop early once the exposure is within this fraction of the lower bound.
+    heuristic
+        ``"geodesic"`` (default): the walking distance to the goal, computed once and shared by
+        every search (a lower bound on every weighted cost, as the multiplier is >= 1); or a
+        straight-line heuristic of :func:`bimnav.search.astar`.
     shortest
         The shortest path's result if already known (saves one search).
 
@@ -118,9 +129,21 @@ def budget_astar(walkable: Any, start: tuple[int, int], goal: tuple[int, int], c
     if not (math.isfinite(f) and f >= 0):
         raise InputError(f"max_detour must be a finite fraction >= 0, got {max_detour!r}")
     rate = np.asarray(cost, dtype=np.float64)
-    common: dict[str, Any] = dict(heuristic=heuristic, allow_corner_cutting=allow_corner_cutting,
-                                  max_expansions=max_expansions, time_budget_s=time_budget_s)
-    base = shortest if shortest is not None else astar(walkable, start, goal, **common)
+    common: dict[str, Any] = {"heuristic": heuristic, "allow_corner_cutting": allow_corner_cutting,
+                              "max_expansions": max_expansions, "time_budget_s": time_budget_s}
+    mask = as_walkable(walkable)
+    table = None
+    if heuristic == "geodesic":  # one walking-distance transform serves every search, padded once
+        table = np.pad(geodesic_distance(mask, goal, allow_corner_cutting=allow_corner_cutting), 1,
+                       constant_values=np.inf).ravel()
+    penalty = padded_values(per_cell_array(rate, mask, "cost", nonnegative=True), np.float64, fill=0.0)
+    if shortest is not None:
+        base = shortest
+    elif table is not None:
+        base = run_astar(mask, start, goal, diagonal_cost=math.sqrt(2), multiplier=None, planner="astar",
+                         heuristic_table=table, **common)
+    else:
+        base = astar(walkable, start, goal, **common)
     searches = 0 if shortest is not None else 1
     if not base.found:
         return BudgetResult(base, 0.0, math.inf, math.inf, math.inf, searches)
@@ -130,33 +153,46 @@ def budget_astar(walkable: Any, start: tuple[int, int], goal: tuple[int, int], c
     def run(w: float) -> tuple[SearchResult, float]:
         nonlocal searches
         searches += 1
-        r = cost_astar(walkable, start, goal, rate, alpha=w, **common)
+        r = run_astar(mask, start, goal, diagonal_cost=math.sqrt(2), multiplier=1.0 + w * penalty,
+                      planner="cost_astar", heuristic_table=table, **common)
         x = path_exposure(r.path, rate) if r.found else math.inf
         trace.append((w, r.length, x))
         return r, x
 
-    best, best_x, best_w = base, trace[0][2], 0.0
-    hi_r, hi_x = run(W_MAX)
-    if hi_r.found and hi_r.length <= limit:
-        return BudgetResult(hi_r, W_MAX, base.length, hi_x, hi_x, searches, trace)
-    lo_w, hi_w, bound = W_MIN, W_MAX, hi_x if hi_r.found else 0.0
-    r, x = run(lo_w)
-    if r.found and r.length <= limit:
-        best, best_x, best_w = r, x, lo_w
-    else:  # even the least-exposure tie-break among near-shortest paths is too long: keep the shortest
-        return BudgetResult(best, best_w, base.length, best_x, min(x, best_x), searches, trace)
-    for _ in range(iterations):
-        if best_x - bound <= rel_tol * max(best_x, 1e-12):
-            break
-        w = math.sqrt(lo_w * hi_w)
+    lo = (base, trace[0][1], trace[0][2], 0.0)  # (result, length, exposure, weight): feasible
+    # the first weight makes the two terms equal on the shortest path; raised tenfold while its
+    # path still fits (low weights are cheap searches, W_MAX floods the floor)
+    w = min(W_MAX, max(W_MIN, base.length / max(trace[0][2], 1e-12)))
+    while True:
         r, x = run(w)
         if r.found and r.length <= limit:
-            lo_w = w
-            if x <= best_x:
-                best, best_x, best_w = r, x, w
+            if x <= lo[2]:
+                lo = (r, r.length, x, w)
+            if w >= W_MAX:
+                return BudgetResult(lo[0], lo[3], base.length, lo[2], lo[2], searches, trace)
+            w = min(W_MAX, 10 * w)
         else:
-            hi_w, bound = w, x
-    return BudgetResult(best, best_w, base.length, best_x, min(bound, best_x), searches, trace)
+            hi = (r, r.length, x, w)
+            break
+    edge = False
+    for _ in range(iterations):
+        if lo[2] - hi[2] <= rel_tol * max(lo[2], 1e-12):
+            break
+        # the weight at which lo and hi cost the same: a search there finds a hull point between
+        # them, or proves the chord an edge of the lower convex hull (nothing better in between)
+        w = (hi[1] - lo[1]) / (lo[2] - hi[2])
+        r, x = run(w)
+        if not r.found or r.length + w * x >= lo[1] + w * lo[2] - 1e-9 * (1 + lo[1]):
+            edge = True
+            break
+        if r.length <= limit:
+            lo = (r, r.length, x, w)
+        else:
+            hi = (r, r.length, x, w)
+    bound = hi[2]
+    if edge and hi[1] > lo[1]:  # below the hull edge at the budget's length, no path exists
+        bound = max(bound, lo[2] - (limit - lo[1]) * (lo[2] - hi[2]) / (hi[1] - lo[1]))
+    return BudgetResult(lo[0], lo[3], base.length, lo[2], min(bound, lo[2]), searches, trace)
 
 
 def tradeoff_sweep(walkable: Any, start: tuple[int, int], goal: tuple[int, int], cost: Any, *,

@@ -25,6 +25,7 @@ def cost_astar(
     allow_corner_cutting: bool = False,
     max_expansions: int | None = None,
     time_budget_s: float | None = None,
+    heuristic_table: np.ndarray | None = None,
 ) -> SearchResult:
     """Path minimising ``sum(step_length * (1 + alpha * cost[next_cell]))``.
 
@@ -45,6 +46,10 @@ def cost_astar(
         Weight of the penalty, >= 0; ``alpha=0`` is plain A*.
     heuristic, diagonal_cost, allow_corner_cutting, max_expansions, time_budget_s
         As for :func:`bimnav.search.astar`.
+    heuristic_table : ndarray, optional
+        With ``heuristic="geodesic"``: the walking distance to ``goal`` already computed
+        (:func:`bimnav.search.geodesic_distance`), for several searches to one goal. The
+        multiplier is >= 1, so it stays a lower bound on the weighted cost.
 
     Returns
     -------
@@ -76,4 +81,5 @@ def cost_astar(
         time_budget_s=time_budget_s,
         multiplier=multiplier,
         planner="cost_astar",
+        heuristic_table=heuristic_table,
     )
