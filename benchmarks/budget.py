@@ -24,11 +24,11 @@ from .planners import RESOLUTION_M, Case, Inputs, Run, _result, register
 def machine_floor(size: int, machines: int | None = None, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """(walkable, exposure rate): an office floor with ``machines`` dangerous blocks in it."""
     rng = np.random.default_rng(seed)
-    machines = machines if machines is not None else int(round(40 * (size / 1000) ** 2))
+    machines = machines if machines is not None else round(40 * (size / 1000) ** 2)
     free = office_floor(size, seed)
     labels = np.full(free.shape, -1, np.int64)
     coeffs = {}
-    side = max(2, int(round(3.0 / RESOLUTION_M)) * size // 2000)
+    side = round(3.0 / RESOLUTION_M)
     for k in range(machines):
         r, c = rng.integers(0, size - side, size=2)
         free[r:r + side, c:c + side] = False

@@ -83,7 +83,7 @@ def test_door_choice_takes_the_free_side_door(scenario_files):
 
 @pytest.mark.slow
 def test_dead_end_relaxes_only_the_blocking_margin_and_says_so(scenario_files):
-    floor, plans = _plans(scenario_files, "dead_end")
+    _, plans = _plans(scenario_files, "dead_end")
     grinder = SCENARIOS["dead_end"].items[0]
     for p in plans:
         (row,) = p.keep_out

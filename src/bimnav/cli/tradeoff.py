@@ -11,8 +11,14 @@ from .._files import ensure_dir, write_json, write_text
 from ..mission import plan_floor
 from ..mission.tradeoff import POINT_KEYS, tradeoff_front
 from ..report.figures import save, tradeoff_figure
-from .common import (add_mission_options, add_model_options, add_planner_options, mission_config,
-                     print_plan_warnings, progress_printer)
+from .common import (
+    add_mission_options,
+    add_model_options,
+    add_planner_options,
+    mission_config,
+    print_plan_warnings,
+    progress_printer,
+)
 from .mission import prepare
 
 

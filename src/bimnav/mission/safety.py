@@ -122,13 +122,11 @@ def object_footprint(grid: Grid, obj_id: int):
             geom = band_footprint(obj.mesh, band[0], band[1])
         elif getattr(obj, "footprint", None) is not None:
             geom = obj.footprint
-    except Exception:  # a mesh that will not cut: the raster stands in
+    except (ValueError, RuntimeError, TypeError):  # a mesh that will not cut: the raster stands in
         geom = None
     if geom is None or geom.is_empty:
         cells = np.argwhere(grid.labels == obj_id)
         r = grid.resolution
-        x0, y0 = grid.origin
-        # a cell (row, col) covers x0 + col*r .. , y0 + row*r .. (row 0 at the bottom)
         xy = grid.cell_to_world(cells) - r / 2
         geom = shapely.union_all(shapely.box(xy[:, 0], xy[:, 1], xy[:, 0] + r, xy[:, 1] + r))
     cache[obj_id] = geom
@@ -171,7 +169,7 @@ def object_margins(grid: Grid, coefficients: Mapping[int, float], safety: Safety
 def _distances(grid: Grid, obj_id: int, reach_m: float) -> tuple[tuple[slice, slice], np.ndarray]:
     rows, cols = grid.shape
     box = ndimage.find_objects((grid.labels == obj_id).astype(np.int32))[0]
-    pad = int(math.ceil(reach_m / grid.resolution)) + 2
+    pad = math.ceil(reach_m / grid.resolution) + 2
     r0, r1 = max(0, box[0].start - pad), min(rows, box[0].stop + pad)
     c0, c1 = max(0, box[1].start - pad), min(cols, box[1].stop + pad)
     rr, cc = np.mgrid[r0:r1, c0:c1]

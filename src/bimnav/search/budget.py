@@ -23,9 +23,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from .astar import astar
 from ._common import as_walkable, padded_values, per_cell_array
-from .astar import run_astar
+from .astar import astar, run_astar
 from .costaware import cost_astar
 from .geodesic import geodesic_distance
 from .result import SearchResult
