@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 
 from bimnav import FieldParams, search
 from bimnav.examples.build_safety import SCENARIOS, build_scenario, danger_file
+from bimnav.errors import InputError
 from bimnav.grid import Grid
 from bimnav.mission import MissionConfig, plan, plan_floor, prepare_floor
 from bimnav.scene import SceneObject
@@ -215,3 +216,21 @@ def test_exposure_metric_is_the_integral_of_the_field():
     assert p.metrics["hazard_clearance_m"] is None
     p = plan(g, (1.5, 0.5), (5.5, 0.5), planner="astar", robot_radius=0.0, dangers={"X": 0.9}, keep_out={})
     assert p.metrics["hazard_clearance_m"] == pytest.approx(1.0)
+
+
+@pytest.mark.slow
+def test_manual_file_keep_out_m_sets_a_family_margin(scenario_files, tmp_path):
+    ifc, _ = scenario_files["open_hall"]
+    dangers = tmp_path / "d.yaml"
+    dangers.write_text(yaml.safe_dump({"Wall": 0.2, "Concrete Mixer 140L": {"danger": 0.6, "keep_out_m": 1.2,
+                                                                              "reason": "Site rule."}}))
+    floor = prepare_floor(ifc, MissionConfig(danger={"assessor": "manual", "manual_file": dangers},
+                                             planners=("astar",), baseline=None))
+    assert floor.family_margins == {"Concrete Mixer 140L": 1.2}  # danger 0.6: below the default rule's 0.8
+    (p,) = plan_floor(floor, SCENARIOS["open_hall"].start, SCENARIOS["open_hall"].goal)
+    (row,) = p.keep_out
+    assert row["asked_m"] == 1.2 and _exact(p, SCENARIOS["open_hall"].items[0]) >= 1.2 - TOL
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump({"Concrete Mixer 140L": {"danger": 0.6, "keep_out_m": "far"}}))
+    with pytest.raises(InputError, match="keep_out_m"):
+        prepare_floor(ifc, MissionConfig(danger={"assessor": "manual", "manual_file": bad}))
