@@ -59,9 +59,9 @@ def run(args: argparse.Namespace) -> int:
     result = MissionResult(config=config, floor=floor, start=args.start, goal=args.goal,
                            plans=plan_floor(floor, args.start, args.goal, config, say))
     plans = result.plans
-    print_plan_warnings(plans)
     if args.out:
         write_outputs(args.out, result, field_figures=True)
+    print_plan_warnings(plans)
     if args.json:
         rows = [{**p.summary(), **ratios(p, plans[0])} for p in plans]
         print(json.dumps({"results": rows, "families": floor.danger_rows}, indent=2, allow_nan=False))

@@ -52,9 +52,9 @@ def run(args: argparse.Namespace) -> int:
     start, goal = (mission["start"][0], mission["start"][1]), (mission["goal"][0], mission["goal"][1])
     result = MissionResult(config=config, floor=floor, start=start, goal=goal,
                            plans=plan_floor(floor, start, goal, config, say))
-    print_plan_warnings(result.plans)
     say(f"writing figures and reports to {out}")
     files = write_outputs(out, result, field_figures=True)
+    print_plan_warnings(result.plans)
     plans = result.plans
     print(f"Scenario {args.scenario}: {Path(args.model).name}, storey {floor.grid.storey!r}, "
           f"from {tuple(mission['start'])} to {tuple(mission['goal'])}, robot radius {mission['robot_radius']} m\n")

@@ -40,8 +40,8 @@ def run(args: argparse.Namespace) -> int:
     floor = prepare(args, config, say)
     result = MissionResult(config=config, floor=floor, start=args.start, goal=args.goal,
                            plans=plan_floor(floor, args.start, args.goal, config, say))
-    print_plan_warnings(result.plans)
     files = write_outputs(args.out, result)
+    print_plan_warnings(result.plans)
     if args.json:
         print(files["report"].read_text(encoding="utf-8"), end="")
         return 0

@@ -48,7 +48,6 @@ def run(args: argparse.Namespace) -> int:
     say("sweeping the weight of the exposure term")
     front = tradeoff_front(floor, args.start, args.goal, config)
     plans = plan_floor(floor, args.start, args.goal, config)
-    print_plan_warnings(plans)
     chosen = plans[-1]
     marks = [(f"default plan ({chosen.label})", chosen.metrics["path_length_m"], chosen.metrics["exposure"], "o")]
     budgets = list(dict.fromkeys([*(() if config.safety.max_detour is None else (config.safety.max_detour,)),
@@ -80,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
     save(tradeoff_figure(floor.grid, front, _assessed(floor, config), marks,
                          title=f"{Path(args.model).name} — ({args.start[0]:g}, {args.start[1]:g}) to "
                                f"({args.goal[0]:g}, {args.goal[1]:g})"), Path(out) / "tradeoff.png")
+    print_plan_warnings(plans)
     print(f"{'detour':>8} {'length (m)':>11} {'exposure':>9} {'ADO (m)':>8} {'hazard clear. (m)':>18} {'weight':>8}")
     for p in front:
         hz = "-" if p.hazard_clearance_m is None else f"{p.hazard_clearance_m:.2f}"
