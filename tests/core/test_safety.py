@@ -16,8 +16,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from bimnav import FieldParams, search
-from bimnav.examples.build_safety import SCENARIOS, build_scenario, danger_file
 from bimnav.errors import InputError
+from bimnav.examples.build_safety import SCENARIOS, build_scenario, danger_file
 from bimnav.grid import Grid
 from bimnav.mission import MissionConfig, plan, plan_floor, prepare_floor
 from bimnav.scene import SceneObject
@@ -234,3 +234,22 @@ def test_manual_file_keep_out_m_sets_a_family_margin(scenario_files, tmp_path):
     bad.write_text(yaml.safe_dump({"Concrete Mixer 140L": {"danger": 0.6, "keep_out_m": "far"}}))
     with pytest.raises(InputError, match="keep_out_m"):
         prepare_floor(ifc, MissionConfig(danger={"assessor": "manual", "manual_file": bad}))
+
+
+def test_explanation_claims_only_what_the_path_keeps_farther_from():
+    from bimnav.report.explain import explain
+
+    def summary(planner, grinder, chair):
+        return {"planner": planner, "path_length_m": 10.0, "ado_m": 1.0, "min_clearance_m": 0.3, "exposure": 0.5,
+                "hazard_clearance_m": grinder, "keep_out": [],
+                "closest_approach": [{"family": "Grinder", "danger": 0.9, "closest_m": grinder},
+                                     {"family": "Chair", "danger": 0.5, "closest_m": chair}]}
+
+    families = [{"family": "Grinder", "danger": 0.9, "reason": "Cuts.", "source": "rules"},
+                {"family": "Chair", "danger": 0.5, "reason": "Moves.", "source": "rules"}]
+    text = explain(summary("mha", 2.0, 0.4), summary("astar", 1.0, 0.9), families,
+                   {"start": [0, 0], "goal": [1, 1], "robot_radius_m": 0.2})
+    keeps, closer = text.split("## What the path keeps away from")[1].split("## What the path comes closer to")
+    assert "**Grinder**" in keeps and "**Chair**" not in keeps
+    assert "**Chair**" in closer and "-0.50 m" in closer
+    assert "exposure" in text and "0.500 m" in text
