@@ -54,6 +54,8 @@ def test_compare_has_the_nav2_and_budget_rows(capsys, dead_end):
     assert {"astar", "nav2", "budget"} <= set(rows)
     assert rows["budget"]["exposure_ratio"] < 1.0 and rows["budget"]["detour"] <= 0.1 + 1e-9
     assert rows["nav2"]["params"]["label"].startswith("Nav2")
+    assert rows["nav2"]["params"]["nav2"] == {"inflation_radius_m": 0.55, "cost_scaling_factor": 3.0,
+                                              "cost_travel_multiplier": 2.0}
     assert main(["compare", *_args(dead_end, "open_hall"), "--planners", "nav2"]) == 0
     out = capsys.readouterr().out
     assert "Nav2 Smac 2D (inflation)" in out and "Exposure" in out and "Hazard clear." in out

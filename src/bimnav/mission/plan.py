@@ -124,6 +124,7 @@ class Plan:
     keep_out: list[dict[str, Any]] = dataclass_field(default_factory=list)
     warnings: list[str] = dataclass_field(default_factory=list)
     budget: dict[str, Any] | None = None
+    nav2_params: dict[str, Any] | None = None
 
     @property
     def params(self) -> dict[str, Any]:
@@ -132,6 +133,8 @@ class Plan:
         if self.field_params is not None:
             out["fields"] = self.field_params.model_dump()
         out["search"] = self.search_params.model_dump()
+        if self.nav2_params is not None:
+            out["nav2"] = self.nav2_params
         out["label"] = self.label
         return out
 
@@ -300,7 +303,8 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
                 fields=fields, coefficients=coefficients, search=result, robot_radius=robot_radius,
                 resolution=grid.resolution, field_params=None if spec.search in ("astar", "budget", "nav2") else fp,
                 search_params=sp, keep_out=keep_out_rows(grid, waypoints, constraint),
-                warnings=list(constraint.warnings), budget=budget)
+                warnings=list(constraint.warnings), budget=budget,
+                nav2_params=(nav2 if nav2 is not None else Nav2Params()).model_dump() if spec.search == "nav2" else None)
 
 
 def len_cells(path: np.ndarray) -> float:
