@@ -184,6 +184,11 @@ def budget_astar(walkable: Any, start: tuple[int, int], goal: tuple[int, int], c
         if not r.found or r.length + w * x >= lo[1] + w * lo[2] - 1e-9 * (1 + lo[1]):
             edge = True
             break
+        same_lo = abs(r.length - lo[1]) <= 1e-9 * (1 + lo[1]) and abs(x - lo[2]) <= 1e-9 * (1 + lo[2])
+        same_hi = abs(r.length - hi[1]) <= 1e-9 * (1 + hi[1]) and abs(x - hi[2]) <= 1e-9 * (1 + hi[2])
+        if same_lo or same_hi:  # an end point again (up to rounding): the chord is a hull edge
+            edge = True
+            break
         if r.length <= limit:
             lo = (r, r.length, x, w)
         else:
