@@ -10,7 +10,8 @@ from ..mission import PAPER_PLANNERS, plan_floor
 from ..mission.compare import ratios, results_table
 from ..mission.run import MissionResult
 from ..report.write import write_outputs
-from .common import add_model_options, add_output_options, add_planner_options, mission_config, progress_printer
+from .common import (add_model_options, add_output_options, add_planner_options, mission_config, print_plan_warnings,
+                     progress_printer)
 from .mission import prepare, print_families
 
 
@@ -40,6 +41,9 @@ def run(args: argparse.Namespace) -> int:
     scenario: dict[str, dict[str, object]] = {"robot": {"radius_m": mission["robot_radius"]}}
     if config.floor.storey is None:
         scenario["floor"] = {"storey": mission["storey"]}
+    if not hasattr(args, "keep_out") and "keep_out" not in config.safety.model_fields_set:
+        # the paper's experiment has no keep-out margins; --keep-out D=M adds them
+        scenario["safety"] = {"keep_out": ()}
     # the scenario's site notes are the prompt the paper gave GPT: they go to the LLM assessors;
     # the rules rate the names as the paper's table lists them (pass --context to apply notes)
     if config.danger.context is None and mission.get("context") and config.danger.assessor != "rules":
@@ -52,6 +56,7 @@ def run(args: argparse.Namespace) -> int:
                            plans=plan_floor(floor, start, goal, config, say))
     say(f"writing figures and reports to {out}")
     files = write_outputs(out, result, field_figures=True)
+    print_plan_warnings(result.plans)
     plans = result.plans
     print(f"Scenario {args.scenario}: {Path(args.model).name}, storey {floor.grid.storey!r}, "
           f"from {tuple(mission['start'])} to {tuple(mission['goal'])}, robot radius {mission['robot_radius']} m\n")

@@ -196,7 +196,8 @@ def assess(families: Sequence[Family], assessor: str = "rules", *, context: str 
         low, high, evidence = _interval(r, danger)
         dangers.append(Danger(family=f.key, ifc_class=f.ifc_class, count=f.count, danger=danger, reason=reason,
                               source=source, model=model, cached=cached, raw=r.raw, floor_applied=floor_applied,
-                              rating=danger, low=low, high=high, evidence=evidence))
+                              rating=danger, low=low, high=high, evidence=evidence,
+                              keep_out_m=r.keep_out_m))
     scales = normalize_scales([d.danger for d in dangers], normalize)
     for d, s in zip(dangers, scales):
         d.danger = float(s)
