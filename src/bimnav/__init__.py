@@ -34,7 +34,7 @@ from .fields import FieldParams  # noqa: E402
 from .floorplan import Band, floorplan  # noqa: E402
 from .grid import Grid  # noqa: E402
 from .io import load  # noqa: E402
-from .mission import Floor, MissionConfig, MissionResult, Plan, SearchParams, plan, prepare_floor, run_mission  # noqa: E402
+from .mission import Floor, LiveMap, MissionConfig, MissionResult, Plan, SearchParams, plan, prepare_floor, run_mission  # noqa: E402
 from .scene import Family, Scene, SceneObject, Storey  # noqa: E402
 
 
@@ -48,5 +48,5 @@ def assess(families, assessor: str = "rules", **options):
 __all__ = [
     "AssessorError", "BimnavError", "InputError", "MissionError", "NoPathError", "OutputError",
     "ResourceLimitError", "StoreyError", "UnsupportedFormatError", "FieldParams", "Band", "floorplan", "Grid",
-    "load", "Floor", "MissionConfig", "MissionResult", "Plan", "SearchParams", "plan", "prepare_floor", "run_mission", "Family", "Scene", "SceneObject", "Storey", "assess",
+    "load", "Floor", "LiveMap", "MissionConfig", "MissionResult", "Plan", "SearchParams", "plan", "prepare_floor", "run_mission", "Family", "Scene", "SceneObject", "Storey", "assess",
 ]

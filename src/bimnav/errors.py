@@ -57,3 +57,15 @@ class AssessorError(BimnavError):
 
 class OutputError(BimnavError):
     """An output folder or file that cannot be written."""
+
+
+class NotFoundError(InputError):
+    """A model, storey or object named by a request that does not exist."""
+
+
+class ConflictError(InputError):
+    """A change that conflicts with the current state (a stale scene version, an id already in use)."""
+
+
+class BusyError(BimnavError):
+    """A request refused because the server is at its limit (try again later)."""

@@ -89,7 +89,8 @@ def repulsive_potential(labels: np.ndarray, coefficients: Mapping[int, float], r
 
 def build_fields(labels: np.ndarray, goal: tuple[int, int], coefficients: Mapping[int, float],
                  resolution: float, params: FieldParams | None = None, *,
-                 walkable: np.ndarray | None = None, allow_corner_cutting: bool = False) -> PotentialFields:
+                 walkable: np.ndarray | None = None, allow_corner_cutting: bool = False,
+                 repulsive: tuple[np.ndarray, np.ndarray] | None = None) -> PotentialFields:
     """Repulsive, smoothed and attractive fields for a goal cell.
 
     Parameters
@@ -107,9 +108,12 @@ def build_fields(labels: np.ndarray, goal: tuple[int, int], coefficients: Mappin
         ``attraction="geodesic"``; default: the unlabelled cells (``labels < 0``).
     allow_corner_cutting
         Whether that walk may cut corners, as the search does.
+    repulsive
+        ``(repulsive, repulsive_smoothed)`` already computed for ``labels``, ``coefficients``
+        and ``params`` (kept by a live map); skips :func:`repulsive_potential`.
     """
     params = params if params is not None else FieldParams()
-    rep, rep_s = repulsive_potential(labels, coefficients, resolution, params)
+    rep, rep_s = repulsive if repulsive is not None else repulsive_potential(labels, coefficients, resolution, params)
     if params.attraction == "geodesic":
         free = labels < 0 if walkable is None else walkable
         cost = None

@@ -228,6 +228,118 @@ def _on_supporting_slabs(scene: Scene, space_geoms: list, floor_z: float) -> tup
     return [carried], "spaces on slabs"
 
 
+@dataclass
+class FloorLayers:
+    """What a floor plan is rasterised from, before rasterising: the frame and the geometry layers.
+
+    :func:`floorplan` rasterises it in one go; :class:`bimnav.mission.LiveMap` keeps it to
+    re-rasterise only the cells a scene change touches. ``open_doors`` and ``blocking`` are
+    ``(object, plan geometry)`` pairs in scene order (later objects win a shared cell);
+    ``area_geoms`` are the floor areas without the door passages.
+    """
+
+    storey_name: str | None
+    floor_z: float
+    z_lo: float
+    z_hi: float
+    area_source: str
+    area_geoms: list
+    open_doors: list
+    blocking: list
+    door_ids: list[int]
+    closed_ids: list[int]
+    origin: tuple[float, float]
+    shape: tuple[int, int]
+    resolution: float
+
+    @property
+    def area(self):
+        """The walkable floor area: spaces or slabs plus the open door passages."""
+        return shapely.union_all(self.area_geoms + [g for _, g in self.open_doors])
+
+
+def floor_layers(scene: Scene, *, storey: str | float | None = None, resolution: float = 0.05,
+                 band: Band = Band(), door_states: Mapping[str, str] | None = None,
+                 margin: float = 0.25, max_cells: int = MAX_CELLS,
+                 progress: Callable[[str], None] | None = None) -> FloorLayers:
+    """The layers :func:`floorplan` rasterises (same parameters; not for pre-rasterised scenes)."""
+    if not (np.isfinite(resolution) and resolution > 0):
+        raise InputError(f"resolution must be a positive number of metres, got {resolution!r}")
+    check_door_states(scene, door_states)
+    chosen = select_storey(scene, storey)
+    storey_name = chosen.name if chosen else None
+    objects = scene.on_storey(storey_name)
+    floor_z = floor_height(scene, chosen)
+    z_lo, z_hi = band.absolute(floor_z)
+
+    spaces = [o for o in objects if o.role == "space"]
+    areas = spaces or [o for o in objects if o.role == "slab"]
+    area_geoms = [g for g in (plan_area(o) for o in areas) if _valid(g)]
+    if not area_geoms:
+        where = f"storey {storey_name!r}" if chosen else "the scene"
+        raise StoreyError(f"{where} has no walkable area (no spaces, slabs or floor polygons)",
+                          "add IfcSpace/IfcSlab elements or floor polygons, or choose another storey")
+
+    area_source = "spaces" if spaces else "slabs"
+    if spaces:
+        area_geoms, area_source = _on_supporting_slabs(scene, area_geoms, floor_z)
+
+    doors = [o for o in objects if o.role == "door"]
+    open_doors: list[tuple[SceneObject, object]] = []
+    closed_ids: list[int] = []
+    for o in doors:
+        if door_state(o, door_states) == "open":
+            geom = door_passage(o, z_lo, z_hi, resolution)
+            if _valid(geom):
+                open_doors.append((o, geom))
+        else:
+            closed_ids.append(o.id)
+
+    candidates = [o for o in _candidates(scene, storey_name, z_lo, z_hi)
+                  if o.role in BLOCKING_ROLES or (o.role == "door" and o.id in closed_ids)]
+    if progress:
+        progress(f"cutting {len(candidates)} objects at {z_lo:.2f}..{z_hi:.2f} m")
+    cut = _band_footprints(candidates, z_lo, z_hi, use_cache=scene.metadata.get("cache", True))
+    blocking = [(o, g) for o, g in ((o, blocking_geometry(o, g)) for o, g in zip(candidates, cut, strict=True))
+                if _valid(g)]
+    area = shapely.union_all(area_geoms + [g for _, g in open_doors])
+    origin, shape = grid_frame(area.bounds, resolution, margin, max_cells)
+    return FloorLayers(storey_name=storey_name, floor_z=floor_z, z_lo=z_lo, z_hi=z_hi, area_source=area_source,
+                       area_geoms=area_geoms, open_doors=open_doors, blocking=blocking,
+                       door_ids=[o.id for o in doors], closed_ids=closed_ids, origin=origin, shape=shape,
+                       resolution=resolution)
+
+
+def door_passage(obj: SceneObject, z_lo: float, z_hi: float, resolution: float):
+    """The passage an open door leaves at ``resolution`` (see :func:`_door_passage`)."""
+    return _door_passage(obj, z_lo, z_hi, extra=max(resolution, 0.05))
+
+
+def blocking_geometry(obj: SceneObject, geom):
+    """What a blocking object occupies given its cut at the band (None: nothing).
+
+    A stair blocks its whole plan (a ground robot neither climbs it nor drives under it); a
+    closed door its whole opening.
+    """
+    if obj.role == "stair" and _valid(geom):
+        geom = plan_area(obj)
+    if obj.role == "door" and obj.mesh is not None and _valid(obj.footprint):
+        geom = shapely.union(geom, obj.footprint) if _valid(geom) else obj.footprint
+    return geom if _valid(geom) else None
+
+
+def layers_metadata(layers: FloorLayers, scene: Scene) -> dict:
+    """The :attr:`Grid.metadata` of a floor plan rasterised from ``layers``."""
+    blocking_ids = sorted({o.id for o, _ in layers.blocking})
+    return {"floor_z": layers.floor_z, "band": [layers.z_lo, layers.z_hi], "floor_area_from": layers.area_source,
+            "blocking_ids": blocking_ids,
+            "door_ids": list(layers.door_ids),
+            "open_door_ids": [o.id for o, _ in layers.open_doors],
+            "closed_door_ids": list(layers.closed_ids),
+            "stair_ids": [i for i in blocking_ids if scene.objects[i].role == "stair"],
+            "window_ids": [i for i in blocking_ids if scene.objects[i].role == "window"]}
+
+
 def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: float = 0.05,
               band: Band = Band(), door_states: Mapping[str, str] | None = None,
               margin: float = 0.25, max_cells: int = MAX_CELLS,
@@ -262,62 +374,23 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
     """
     if scene.raster is not None:
         return scene.raster
-    if not (np.isfinite(resolution) and resolution > 0):
-        raise InputError(f"resolution must be a positive number of metres, got {resolution!r}")
-    check_door_states(scene, door_states)
-    chosen = select_storey(scene, storey)
-    storey_name = chosen.name if chosen else None
-    objects = scene.on_storey(storey_name)
-    floor_z = floor_height(scene, chosen)
-    z_lo, z_hi = band.absolute(floor_z)
-
-    spaces = [o for o in objects if o.role == "space"]
-    areas = spaces or [o for o in objects if o.role == "slab"]
-    area_geoms = [g for g in (plan_area(o) for o in areas) if _valid(g)]
-    if not area_geoms:
-        where = f"storey {storey_name!r}" if chosen else "the scene"
-        raise StoreyError(f"{where} has no walkable area (no spaces, slabs or floor polygons)",
-                          "add IfcSpace/IfcSlab elements or floor polygons, or choose another storey")
-
-    area_source = "spaces" if spaces else "slabs"
-    if spaces:
-        area_geoms, area_source = _on_supporting_slabs(scene, area_geoms, floor_z)
-
-    doors = [o for o in objects if o.role == "door"]
-    open_doors: list[tuple[SceneObject, object]] = []
-    closed_ids: list[int] = []
-    for o in doors:
-        if door_state(o, door_states) == "open":
-            geom = _door_passage(o, z_lo, z_hi, extra=max(resolution, 0.05))
-            if _valid(geom):
-                open_doors.append((o, geom))
-        else:
-            closed_ids.append(o.id)
-
-    candidates = [o for o in _candidates(scene, storey_name, z_lo, z_hi)
-                  if o.role in BLOCKING_ROLES or (o.role == "door" and o.id in closed_ids)]
+    layers = floor_layers(scene, storey=storey, resolution=resolution, band=band, door_states=door_states,
+                          margin=margin, max_cells=max_cells, progress=progress)
     if progress:
-        progress(f"cutting {len(candidates)} objects at {z_lo:.2f}..{z_hi:.2f} m")
-    cut = _band_footprints(candidates, z_lo, z_hi, use_cache=scene.metadata.get("cache", True))
-    blocking: list[tuple[SceneObject, object]] = []
-    for o, geom in zip(candidates, cut, strict=True):
-        if o.role == "stair" and _valid(geom):
-            geom = plan_area(o)  # a ground robot neither climbs a stair nor drives under it
-        if o.role == "door" and o.mesh is not None and _valid(o.footprint):
-            geom = shapely.union(geom, o.footprint) if _valid(geom) else o.footprint  # the whole opening
-        if _valid(geom):
-            blocking.append((o, geom))
+        progress(f"rasterising {len(layers.blocking)} obstacles on a {layers.shape[0]} x {layers.shape[1]} grid "
+                 f"at {resolution} m")
+    return layers_grid(layers, scene)[0]
 
-    area = shapely.union_all(area_geoms + [g for _, g in open_doors])
-    origin, shape = grid_frame(area.bounds, resolution, margin, max_cells)
-    if progress:
-        progress(f"rasterising {len(blocking)} obstacles on a {shape[0]} x {shape[1]} grid at {resolution} m")
-    floor = rasterize(area, origin, shape, resolution)
+
+def layers_grid(layers: FloorLayers, scene: Scene) -> tuple[Grid, np.ndarray]:
+    """Rasterise ``layers``: the floor plan and its floor-area mask (before obstacles)."""
+    origin, shape, resolution = layers.origin, layers.shape, layers.resolution
+    floor = rasterize(layers.area, origin, shape, resolution)
     labels = np.full(shape, NO_OBJECT, dtype=np.int32)
-    for o, geom in open_doors:
+    for o, geom in layers.open_doors:
         labels[rasterize(geom, origin, shape, resolution)] = o.id
     occupied = np.zeros(shape, dtype=bool)
-    for o, geom in blocking:
+    for o, geom in layers.blocking:
         cells = rasterize(geom, origin, shape, resolution, all_touched=True)
         labels[cells] = o.id
         occupied |= cells
@@ -325,13 +398,11 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
     if not walkable.any():
         raise StoreyError("the floor plan has no walkable cell left after placing obstacles",
                           "check the robot height band and the resolution")
-    blocking_ids = sorted({o.id for o, _ in blocking})
-    return Grid(resolution=resolution, origin=origin, walkable=walkable, labels=labels,
-                objects=scene.objects, storey=storey_name,
-                metadata={"floor_z": floor_z, "band": [z_lo, z_hi], "floor_area_from": area_source,
-                          "blocking_ids": blocking_ids,
-                          "door_ids": [o.id for o in doors],
-                          "open_door_ids": [o.id for o, _ in open_doors],
-                          "closed_door_ids": closed_ids,
-                          "stair_ids": [i for i in blocking_ids if scene.objects[i].role == "stair"],
-                          "window_ids": [i for i in blocking_ids if scene.objects[i].role == "window"]})
+    grid = Grid(resolution=resolution, origin=origin, walkable=walkable, labels=labels,
+                objects=scene.objects, storey=layers.storey_name, metadata=layers_metadata(layers, scene))
+    return grid, floor
+
+
+def band_cut(obj: SceneObject, z_lo: float, z_hi: float, use_cache: bool = True):
+    """What one blocking object occupies on a floor cut at ``z_lo .. z_hi`` (None: nothing)."""
+    return blocking_geometry(obj, _band_footprints([obj], z_lo, z_hi, use_cache)[0])

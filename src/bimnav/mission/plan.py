@@ -19,7 +19,7 @@ The searches (:data:`bimnav.mission.registry.PLANNERS` names the variants):
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -35,6 +35,8 @@ from ..grid import Grid
 from ..metrics import closest_approaches, path_metrics
 from ..search import SearchResult
 from .registry import PlannerSpec, planner_spec
+
+FieldSource = Callable[[PlannerSpec, FieldParams, tuple[int, int]], PotentialFields]
 
 
 class SearchParams(Settings):
@@ -109,7 +111,9 @@ def check_robot_radius(robot_radius: float) -> float:
 def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float], *,
          planner: str | PlannerSpec = "mha", robot_radius: float = 0.2, dangers: Mapping[str, float] | None = None,
          field_params: FieldParams | None = None, search_params: SearchParams | None = None,
-         traversable: np.ndarray | None = None, clearance: np.ndarray | None = None) -> Plan:
+         traversable: np.ndarray | None = None, clearance: np.ndarray | None = None,
+         coefficients: Mapping[int, float] | None = None,
+         fields_source: FieldSource | None = None) -> Plan:
     """Plan one mission on a grid with one planner of the registry.
 
     Parameters
@@ -128,6 +132,10 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
     traversable, clearance
         Precomputed configuration space (for this ``robot_radius``) and real clearance map,
         to reuse across planners; a ``traversable`` of another shape is an error.
+    coefficients, fields_source
+        Kept state to reuse (:class:`bimnav.mission.LiveMap` passes them): the emitter
+        coefficients of this planner, and a callable ``(spec, field_params, goal) ->
+        PotentialFields`` that returns the fields without rebuilding them.
 
     Raises
     ------
@@ -161,8 +169,9 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
         fp = fp.model_copy(update={"smoothing_sigma_m": 0.0})
     if spec.search == "cost":  # cost-aware A* reads only the repulsive potential: skip the walking distance
         fp = fp.model_copy(update={"attraction": "euclidean"})
-    coefficients = object_coefficients(grid, dangers if spec.danger_weighted else None, fp.default_danger,
-                                       fp.boundary_danger)
+    if coefficients is None:
+        coefficients = object_coefficients(grid, dangers if spec.danger_weighted else None, fp.default_danger,
+                                           fp.boundary_danger)
     common: dict[str, Any] = dict(allow_corner_cutting=sp.allow_corner_cutting, max_expansions=sp.max_expansions,
                                   time_budget_s=sp.time_budget_s)
     t0 = time.perf_counter()
@@ -170,8 +179,11 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
     if spec.search == "astar":
         result = search.astar(traversable, start, goal, heuristic=sp.heuristic, **common)
     else:
-        fields = build_fields(emitter_labels(grid), goal, coefficients, grid.resolution, fp,
-                              walkable=traversable, allow_corner_cutting=sp.allow_corner_cutting)
+        if fields_source is not None:
+            fields = fields_source(spec, fp, goal)
+        else:
+            fields = build_fields(emitter_labels(grid), goal, coefficients, grid.resolution, fp,
+                                  walkable=traversable, allow_corner_cutting=sp.allow_corner_cutting)
         if spec.search == "mha":
             result = search.mhastar(traversable, start, goal,
                                     heuristics=mha_guides(fields, start, grid.resolution, sp.apf_weight),
