@@ -47,11 +47,11 @@ from scipy import ndimage
 from shapely import affinity
 
 from .._settings import Settings, validation_message
-from ..errors import ConflictError, InputError, NotFoundError
+from ..errors import ConflictError, InputError, NotFoundError, ResourceLimitError
 from ..fields import EMITTING_ROLES, FieldParams, PotentialFields, emitter_labels, goal_distance, repulsive_field
 from ..fields import repulsive_reach, walking_distance
 from ..floorplan import Band, band_cut, door_passage, floor_layers, layers_grid, layers_metadata
-from ..geometry.rasterize import _window, grid_frame
+from ..geometry.rasterize import MAX_CELLS, _window, grid_frame
 from ..grid import Grid
 from ..scene import Mesh, Scene, SceneObject
 from ..search.geodesic import MAX_DENSITY
@@ -363,6 +363,8 @@ class LiveMap:
         A model file or a loaded :class:`bimnav.scene.Scene`.
     config
         The mission settings (robot, floor, danger policy, default fields and search).
+    max_cells
+        Refuse floors of more cells than this (:class:`bimnav.errors.ResourceLimitError`).
     max_field_sets, max_walks
         How many repulsive-field variants (per planner kind and field settings) and walking
         distance tables (per goal) a state keeps; the oldest is dropped first.
@@ -374,8 +376,9 @@ class LiveMap:
     """
 
     def __init__(self, model: str | Path | Scene, config: MissionConfig | None = None, *,
-                 max_field_sets: int = 4, max_walks: int = 4) -> None:
+                 max_field_sets: int = 4, max_walks: int = 4, max_cells: int = MAX_CELLS) -> None:
         self.config = config or MissionConfig()
+        self.max_cells = max_cells
         self.max_field_sets, self.max_walks = max_field_sets, max_walks
         scene = model if isinstance(model, Scene) else load_model(model, self.config)
         self.model = str(model) if not isinstance(model, Scene) else (scene.source or "scene")
@@ -402,11 +405,14 @@ class LiveMap:
         scene = self._scene(objects)
         cfg = self.config
         if scene.raster is not None:
+            if scene.raster.walkable.size > self.max_cells:
+                raise ResourceLimitError(f"this map has {scene.raster.walkable.size} cells, more than the limit "
+                                         f"of {self.max_cells}")
             grid, floor = scene.raster, scene.raster.walkable | (scene.raster.labels >= 0)
             blocking, open_doors, windows = {}, {}, {}
         else:
             layers = floor_layers(scene, storey=cfg.floor.storey, resolution=cfg.floor.resolution_m, band=self.band,
-                                  door_states=door_states or None, margin=MARGIN_M)
+                                  door_states=door_states or None, margin=MARGIN_M, max_cells=self.max_cells)
             self._layers = layers
             grid, floor = layers_grid(layers, scene)
             blocking = {o.id: g for o, g in layers.blocking}
