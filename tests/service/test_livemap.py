@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from livemap_scenes import FAMILIES, scene_of, two_rooms
 
 from bimnav import LiveMap, MissionConfig
 from bimnav.errors import ConflictError, InputError, NotFoundError
 from bimnav.fields import emitter_labels, object_coefficients, repulsive_potential
 from bimnav.floorplan import Band, clearance_map, configuration_space, floorplan
 from bimnav.mission import planner_spec
-
-from livemap_scenes import FAMILIES, scene_of, two_rooms
 
 CFG = MissionConfig(robot={"radius_m": 0.15}, floor={"resolution_m": 0.05})
 

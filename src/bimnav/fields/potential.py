@@ -10,7 +10,6 @@ import numpy as np
 from pydantic import Field
 
 from .._settings import Settings
-
 from ..search.geodesic import MAX_DENSITY
 from .attractive import Attraction, goal_distance, walking_distance
 from .repulsive import repulsive_field

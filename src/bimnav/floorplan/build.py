@@ -21,9 +21,9 @@ import numpy as np
 import shapely
 
 from ..errors import InputError, StoreyError
+from ..geometry.rasterize import MAX_CELLS, grid_frame, rasterize
 from ..grid import NO_OBJECT, Grid
 from ..scene import Scene, SceneObject
-from ..geometry.rasterize import MAX_CELLS, grid_frame, rasterize
 from .storey import floor_height, select_storey
 
 BLOCKING_ROLES = ("obstacle", "stair", "window")
@@ -112,7 +112,7 @@ def _band_footprints(objects: list[SceneObject], z_lo: float, z_hi: float, use_c
     out: list = [None] * len(objects)
     with_mesh = [i for i, o in enumerate(objects) if o.mesh is not None and _overlaps(o.mesh.z_range, z_lo, z_hi)]
     if with_mesh:
-        cut = lambda mesh: band_footprint(mesh, z_lo, z_hi)  # noqa: E731
+        cut = lambda mesh: band_footprint(mesh, z_lo, z_hi)
         meshes = [objects[i].mesh for i in with_mesh]
         if use_cache:
             from ..geometry.footprint_cache import cached_footprints

@@ -48,9 +48,24 @@ from shapely import affinity
 
 from .._settings import Settings, validation_message
 from ..errors import ConflictError, InputError, NotFoundError, ResourceLimitError
-from ..fields import EMITTING_ROLES, FieldParams, PotentialFields, emitter_labels, goal_distance, repulsive_field
-from ..fields import repulsive_reach, walking_distance
-from ..floorplan import Band, band_cut, door_passage, floor_layers, layers_grid, layers_metadata
+from ..fields import (
+    EMITTING_ROLES,
+    FieldParams,
+    PotentialFields,
+    emitter_labels,
+    goal_distance,
+    repulsive_field,
+    repulsive_reach,
+    walking_distance,
+)
+from ..floorplan import (
+    Band,
+    band_cut,
+    door_passage,
+    floor_layers,
+    layers_grid,
+    layers_metadata,
+)
 from ..geometry.rasterize import MAX_CELLS, _window, grid_frame
 from ..grid import Grid
 from ..scene import Mesh, Scene, SceneObject
@@ -263,7 +278,7 @@ def _update_clearance(clearance: np.ndarray, walkable: np.ndarray, box: Win, res
             top = float(new.max()) if new.size else 0.0
             if outer == full or top <= g * res:
                 break
-            g = max(2 * g, int(math.ceil(top / res)) + 1)
+            g = max(2 * g, math.ceil(top / res) + 1)
         old = clearance[_sl(win)]
         rim = np.zeros(new.shape, dtype=bool)
         if win[0] > 0:
@@ -337,7 +352,7 @@ class _State:
             c = default
         else:
             dangers = self.dangers
-            c = dangers[obj.family] if obj.family in dangers else (obj.danger if obj.danger is not None else default)
+            c = dangers.get(obj.family, obj.danger if obj.danger is not None else default)
         return float(min(1.0, max(0.0, c)))
 
     def coefficients(self, key: FieldKey) -> dict[int, float]:
@@ -855,7 +870,7 @@ def _update_fields(cur: _State, nxt: _State, key: FieldKey, f: _Fields, regions:
         if c_old <= 0 and c_new <= 0:
             continue
         reach = max(repulsive_reach(key[1], c, key[2], key[3]) for c in (c_old, c_new))
-        pad = int(math.ceil(reach / res))
+        pad = math.ceil(reach / res)
         inner = _grow(box, pad, shape)
         outer = _grow(inner, pad, shape)
         sl = _inner(inner, outer)

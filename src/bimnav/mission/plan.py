@@ -29,7 +29,14 @@ from pydantic import Field
 from .. import search
 from .._settings import Settings
 from ..errors import InputError, NoPathError
-from ..fields import FieldParams, PotentialFields, build_fields, emitter_labels, mha_guides, object_coefficients
+from ..fields import (
+    FieldParams,
+    PotentialFields,
+    build_fields,
+    emitter_labels,
+    mha_guides,
+    object_coefficients,
+)
 from ..floorplan import clearance_map, configuration_space, mission_cells
 from ..grid import Grid
 from ..metrics import closest_approaches, path_metrics

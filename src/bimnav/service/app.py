@@ -25,8 +25,18 @@ from fastapi.security import HTTPBearer
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from .._version import __version__
-from ..errors import (AssessorError, BimnavError, BusyError, ConflictError, InputError, NoPathError, NotFoundError,
-                      OutputError, ResourceLimitError, StoreyError)
+from ..errors import (
+    AssessorError,
+    BimnavError,
+    BusyError,
+    ConflictError,
+    InputError,
+    NoPathError,
+    NotFoundError,
+    OutputError,
+    ResourceLimitError,
+    StoreyError,
+)
 from ..export import nav2
 from ..mission import MissionConfig, planner_spec
 from ..report.explain import explain
@@ -81,32 +91,27 @@ class BodyLimit:
             if size > self.limit:
                 await too_large(scope, receive, send)
                 return
-        seen = 0
-        started = False
-
-        async def limited() -> Any:
-            nonlocal seen
+        # read the body here (at most limit + 1 chunk) and hand it on: the app never sees more
+        body, more = bytearray(), True
+        while more:
             message = await receive()
-            if message["type"] == "http.request":
-                seen += len(message.get("body", b""))
-                if seen > self.limit:
-                    raise _TooLarge
-            return message
-
-        async def tracked(message: Any) -> None:
-            nonlocal started
-            started = started or message["type"] == "http.response.start"
-            await send(message)
-
-        try:
-            await self.app(scope, limited, tracked)
-        except _TooLarge:
-            if not started:
+            if message["type"] != "http.request":
+                break
+            body += message.get("body", b"")
+            more = message.get("more_body", False)
+            if len(body) > self.limit:
                 await too_large(scope, receive, send)
+                return
+        sent = False
 
+        async def replay() -> Any:
+            nonlocal sent
+            if not sent:
+                sent = True
+                return {"type": "http.request", "body": bytes(body), "more_body": False}
+            return await receive()
 
-class _TooLarge(Exception):
-    pass
+        await self.app(scope, replay, send)
 
 
 def _one_line(exc: RequestValidationError) -> str:
@@ -174,7 +179,7 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
     bearer = HTTPBearer(auto_error=False, description="a token from --tokens FILE or $BIMNAV_TOKEN")
 
     def scope(kind: str) -> Callable:
-        def dependency(request: Request, _: Any = Depends(bearer)) -> None:
+        def dependency(request: Request, _: Any = Depends(bearer)) -> None:  # noqa: B008  (FastAPI's idiom)
             check(request.headers.get("authorization"), tokens, kind)
         return dependency
 

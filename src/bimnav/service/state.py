@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import BusyError, NotFoundError
+from ..errors import BimnavError, BusyError, NotFoundError
 from ..floorplan.storey import select_storey
 from ..io import load
 from ..mission import LiveMap, MissionConfig
@@ -126,7 +126,7 @@ class ModelStore:
                 if other is not first and other.config.floor.storey == name:
                     try:
                         other.apply(changes)
-                    except Exception:  # cannot happen for the same scene; never serve a stale floor
+                    except BimnavError:  # cannot happen for the same scene; never serve a stale floor
                         del e.maps[key]
             e.logs.setdefault(name, []).append(changes)
             return name, version
