@@ -51,7 +51,12 @@ def closest_approaches(grid: Grid, path: np.ndarray, object_ids: list[int], dang
         return []
     wanted = np.zeros(len(grid.objects) + 1, dtype=bool)
     wanted[[i for i in object_ids if 0 <= i < len(grid.objects)]] = True
-    cells = np.argwhere((grid.labels >= 0) & wanted[np.clip(grid.labels, 0, len(grid.objects))])
+    # only cells within within_m of the path's bounding box can count: look there, not over the whole floor
+    pad = int(np.ceil(within_m / grid.resolution)) + 1
+    r0, c0 = np.maximum(path.min(axis=0) - pad, 0)
+    r1, c1 = np.minimum(path.max(axis=0) + pad + 1, grid.shape)
+    window = grid.labels[r0:r1, c0:c1]
+    cells = np.argwhere((window >= 0) & wanted[np.clip(window, 0, len(grid.objects))]) + np.array([r0, c0])
     if len(cells) == 0:
         return []
     tree = cKDTree(path)

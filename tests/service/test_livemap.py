@@ -70,6 +70,7 @@ def random_change(rng, live: LiveMap, k: int) -> dict:
     return {"op": "danger", "family": obj.family, "danger": float(rng.uniform(0, 1))}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_incremental_equals_rebuild(seed):
     rng = np.random.default_rng(100 + seed)

@@ -202,6 +202,7 @@ def _serve(*args, env=None):
                           timeout=60, env={**os.environ, "PYTHONPATH": str(ROOT / "src"), **(env or {})})
 
 
+@pytest.mark.slow
 def test_the_server_refuses_to_start_without_tokens(models, tmp_path):
     env = {"BIMNAV_TOKEN": ""}
     r = _serve("--models-dir", str(models), env=env)

@@ -317,7 +317,6 @@ class _State:
     objects: list[SceneObject]
     grid: Grid
     floor: np.ndarray
-    emitters: np.ndarray
     clearance: np.ndarray
     traversable: np.ndarray
     open_doors: dict[int, Any]
@@ -363,10 +362,18 @@ class _State:
         return out
 
 
-def _grid_labels(emitters: np.ndarray, n_objects: int) -> np.ndarray:
-    labels = emitters.copy()
-    labels[emitters == BOUNDARY] = n_objects
-    return labels
+def _emitters(labels: np.ndarray, walkable: np.ndarray, open_doors: Mapping[int, Any]) -> np.ndarray:
+    """:func:`bimnav.fields.emitter_labels` of a window, the floor boundary as ``BOUNDARY``."""
+    em = labels.copy()
+    if open_doors:
+        em[np.isin(labels, list(open_doors))] = -1
+    em[(em < 0) & ~walkable] = BOUNDARY  # after the doors, as emitter_labels does
+    return em
+
+
+def _state_emitters(state: _State, win: Win) -> np.ndarray:
+    g = state.grid
+    return _emitters(g.labels[_sl(win)], g.walkable[_sl(win)], state.open_doors)
 
 
 class LiveMap:
@@ -434,8 +441,6 @@ class LiveMap:
             open_doors = {o.id: g for o, g in layers.open_doors}
             windows = {i: w for i, g in {**blocking, **open_doors}.items()
                        if (w := _geom_window(g, grid.origin, grid.shape, grid.resolution)) is not None}
-        emitters = emitter_labels(grid)
-        emitters[emitters == len(grid.objects)] = BOUNDARY
         from ..floorplan import clearance_map, configuration_space
 
         clearance = clearance_map(grid.walkable, grid.resolution)
@@ -444,7 +449,7 @@ class LiveMap:
             families = floor_families(scene, grid)
             dangers, warned = assess_families(families, cfg.with_(danger={"context": context}) if context else cfg)
             assessed = ({d.family: d.danger for d in dangers}, {d.family: d.as_dict() for d in dangers}, warned)
-        return _State(version=version, objects=objects, grid=grid, floor=floor, emitters=emitters,
+        return _State(version=version, objects=objects, grid=grid, floor=floor,
                       clearance=clearance, traversable=traversable, open_doors=open_doors, blocking=blocking,
                       windows=windows, door_states=door_states, assessed=dict(assessed[0]), rows=dict(assessed[1]),
                       overrides=dict(overrides), context=context, ids=dict(ids), warnings=list(assessed[2]))
@@ -508,7 +513,7 @@ class LiveMap:
             f = state.fields.get(key)
             if f is None:
                 g = state.grid
-                rep = repulsive_field(_grid_labels(state.emitters, len(state.objects)), state.coefficients(key),
+                rep = repulsive_field(emitter_labels(g), state.coefficients(key),
                                       g.resolution, k_rep=key[1], decay=key[2], epsilon=key[3])
                 f = state.fields[key] = _Fields(rep, {})
                 while len(state.fields) > self.max_field_sets:
@@ -775,11 +780,11 @@ class _Work:
             return live._build(self.objects, self.door_states, self.context, self.overrides, self.ids,
                                cur.version + 1, (self.assessed, self.rows, self.warnings))
         grid = cur.grid
-        walkable, labels, emitters, floor = grid.walkable, grid.labels, cur.emitters, cur.floor
+        walkable, labels, floor = grid.walkable, grid.labels, cur.floor
         clearance, traversable = cur.clearance, cur.traversable
         regions: dict[int, Win] = {}
         if self.cells is not None:
-            walkable, labels, emitters = walkable.copy(), labels.copy(), emitters.copy()
+            walkable, labels = walkable.copy(), labels.copy()
             w = self.cells
             if self.floor_cells is not None:
                 floor = floor.copy()
@@ -797,17 +802,14 @@ class _Work:
                     if touched:
                         occ |= hit
             walk = floor[_sl(w)] & ~occ
-            em = lab.copy()
-            if self.open_doors:
-                em[np.isin(lab, list(self.open_doors))] = -1
-            em[(lab < 0) & ~walk] = BOUNDARY
-            old_em, old_walk = emitters[_sl(w)], walkable[_sl(w)]
+            em = _emitters(lab, walk, self.open_doors)
+            old_em, old_walk = _state_emitters(cur, w), walkable[_sl(w)]
             diff = old_em != em
             for e in np.union1d(np.unique(old_em[diff]), np.unique(em[diff])).tolist():
                 if e != -1:
                     regions[e] = _bbox(diff & ((old_em == e) | (em == e)), w)
             wdiff = _bbox(old_walk != walk, w)
-            labels[_sl(w)], walkable[_sl(w)], emitters[_sl(w)] = lab, walk, em
+            labels[_sl(w)], walkable[_sl(w)] = lab, walk
             if wdiff is not None:
                 clearance, traversable = clearance.copy(), traversable.copy()
                 cw = _update_clearance(clearance, walkable, wdiff, self.res)
@@ -828,7 +830,7 @@ class _Work:
             metadata = layers_metadata(layers, live._scene(self.objects))
         new_grid = Grid(resolution=self.res, origin=self.origin, walkable=walkable, labels=labels, objects=self.objects,
                         storey=grid.storey, metadata=metadata)
-        nxt = _State(version=cur.version + 1, objects=self.objects, grid=new_grid, floor=floor, emitters=emitters,
+        nxt = _State(version=cur.version + 1, objects=self.objects, grid=new_grid, floor=floor,
                      clearance=clearance, traversable=traversable, open_doors=self.open_doors, blocking=self.blocking,
                      windows=self.windows, door_states=self.door_states, assessed=self.assessed, rows=self.rows,
                      overrides=self.overrides, context=self.context, ids=self.ids, warnings=self.warnings)
@@ -860,7 +862,7 @@ def _term(em: np.ndarray, e: int, c: float, key: FieldKey, res: float) -> np.nda
 def _update_fields(cur: _State, nxt: _State, key: FieldKey, f: _Fields, regions: Mapping[int, Win | None],
                    res: float) -> _Fields:
     """The fields of ``key`` for ``nxt``: each changed emitter's term replaced in its window only."""
-    shape = nxt.emitters.shape
+    shape = nxt.grid.shape
     changed: list[Win] = []
     rep = None
     for e, box in regions.items():
@@ -874,8 +876,8 @@ def _update_fields(cur: _State, nxt: _State, key: FieldKey, f: _Fields, regions:
         inner = _grow(box, pad, shape)
         outer = _grow(inner, pad, shape)
         sl = _inner(inner, outer)
-        delta = (_term(nxt.emitters[_sl(outer)], e, c_new, key, res)[sl]
-                 - _term(cur.emitters[_sl(outer)], e, c_old, key, res)[sl])
+        delta = (_term(_state_emitters(nxt, outer), e, c_new, key, res)[sl]
+                 - _term(_state_emitters(cur, outer), e, c_old, key, res)[sl])
         if rep is None:
             rep = f.rep.copy()
         rep[_sl(inner)] += delta
