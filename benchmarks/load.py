@@ -6,10 +6,11 @@
 The server runs in its own process (``python -m bimnav.cli serve``, a write token in
 ``$BIMNAV_TOKEN``) on a free loopback port, serving the bundled ``corridor.json``. Each
 client sends, at random, a plan (90 %: one of three missions, MHA* or cost-aware A*) or a
-change (10 %: a crate moved between two places in the corridor). Reported: throughput,
+change (10 %: a crate put in one of two places in the corridor, as one remove + add batch). Reported: throughput,
 p50/p95/p99 latency per kind, errors (any status but 200), inconsistent answers (two plans of
 the same mission and scene version with different paths, or a path through the crate where
-that version put it) and the server's resident memory after warm-up and at the end.
+that version put it) and the server's resident memory after warm-up and at the end, and the latency of
+``/v1/health`` polled during the run.
 """
 
 from __future__ import annotations
@@ -81,22 +82,27 @@ async def _run(url: str, clients: int, requests: int, seed: int, pid: int, warmu
             {"op": "add", "id": "crate", "family": "Crate", "danger": 0.6, "box": CRATE[0]}]})
         r.raise_for_status()
         crate_at[r.json()["scene_version"]] = 0
-        position = [0]
-        change_lock = asyncio.Lock()
+        health_during: list[float] = []
+        running = [True]
+
+        async def pinger() -> None:  # the event loop must answer while plans run in the threads
+            async with httpx.AsyncClient(base_url=url, timeout=30) as own:
+                while running[0]:
+                    t = time.perf_counter()
+                    (await own.get("/v1/health")).raise_for_status()
+                    health_during.append(time.perf_counter() - t)
+                    await asyncio.sleep(0.25)
 
         async def one() -> None:
             kind = "change" if rng.random() < 0.10 else "plan"
             t = time.perf_counter()
-            if kind == "change":
-                async with change_lock:  # the client side knows where it moved the crate
-                    nxt = 1 - position[0]
-                    dx = CRATE[nxt]["x"] - CRATE[position[0]]["x"]
-                    dy = CRATE[nxt]["y"] - CRATE[position[0]]["y"]
-                    r = await client.post("/v1/models/corridor.json/changes",
-                                          json={"changes": [{"op": "move", "id": "crate", "dx": dx, "dy": dy}]})
-                    if r.status_code == 200:
-                        position[0] = nxt
-                        crate_at[r.json()["scene_version"]] = nxt
+            if kind == "change":  # remove + add in one atomic batch: the answer's version says where the crate is
+                where = rng.randrange(len(CRATE))
+                r = await client.post("/v1/models/corridor.json/changes", json={"changes": [
+                    {"op": "remove", "id": "crate"},
+                    {"op": "add", "id": "crate", "family": "Crate", "danger": 0.6, "box": CRATE[where]}]})
+                if r.status_code == 200:
+                    crate_at[r.json()["scene_version"]] = where
             else:
                 m = rng.randrange(len(MISSIONS))
                 planner = rng.choice(["mha", "cost"])
@@ -122,18 +128,25 @@ async def _run(url: str, clients: int, requests: int, seed: int, pid: int, warmu
         async def worker() -> None:
             while counter["sent"] < requests:
                 counter["sent"] += 1
-                await one()
+                try:
+                    await one()
+                except httpx.TransportError as exc:  # counted, never hidden
+                    errors.append(f"transport {type(exc).__name__}: {exc}")
+                    counter["done"] += 1
 
         t0 = time.perf_counter()
+        ping = asyncio.create_task(pinger())
         await asyncio.gather(*(worker() for _ in range(clients)))
         wall = time.perf_counter() - t0
+        running[0] = False
+        await ping
         rss["end_mib"] = _rss_mib(pid)
         health = []
         for _ in range(5):
             t = time.perf_counter()
             (await client.get("/v1/health")).raise_for_status()
             health.append(time.perf_counter() - t)
-    total = sum(len(v) for v in latencies.values())
+    total = sum(len(v) for v in latencies.values()) + sum(e.startswith("transport") for e in errors)
     out = {"clients": clients, "requests": total, "wall_s": round(wall, 2), "throughput_rps": round(total / wall, 1),
            "errors": len(errors), "error_samples": errors[:5], "inconsistent": len(inconsistent),
            "inconsistent_samples": inconsistent[:5], "scene_versions": max(crate_at), **rss}
@@ -141,6 +154,8 @@ async def _run(url: str, clients: int, requests: int, seed: int, pid: int, warmu
         out[kind] = {"n": len(v), "p50_ms": round(1e3 * _pct(v, 50), 1), "p95_ms": round(1e3 * _pct(v, 95), 1),
                      "p99_ms": round(1e3 * _pct(v, 99), 1), "mean_ms": round(1e3 * statistics.fmean(v), 1) if v else None}
     out["health_after_ms"] = round(1e3 * statistics.median(health), 1)
+    out["health_during"] = {"n": len(health_during), "p50_ms": round(1e3 * _pct(health_during, 50), 1),
+                            "max_ms": round(1e3 * max(health_during), 1) if health_during else None}
     return out
 
 
@@ -161,7 +176,8 @@ def main(argv: list[str] | None = None) -> int:
     cmd = [sys.executable, "-m", "bimnav.cli", "serve", "--models-dir", str(folder), "--port", str(port),
            "--log-level", "warning", "--plan-threads", str(args.plan_threads),
            "--max-plans-per-model", str(max(args.clients, 4))]
-    server = subprocess.Popen(cmd, env=env, stderr=subprocess.PIPE, text=True)
+    log = open(folder / "server.log", "w+")
+    server = subprocess.Popen(cmd, env=env, stderr=log, stdout=log, text=True)
     url = f"http://127.0.0.1:{port}"
     try:
         for _ in range(300):
@@ -171,11 +187,20 @@ def main(argv: list[str] | None = None) -> int:
             except httpx.HTTPError:
                 time.sleep(0.1)
         else:
-            raise SystemExit("the server did not start: " + (server.stderr.read() if server.poll() is not None else ""))
+            raise SystemExit("the server did not start")
         result = asyncio.run(_run(url, args.clients, args.requests, args.seed, server.pid, args.warmup))
+    except BaseException:
+        log.seek(0)
+        print("server log (tail):\n" + log.read()[-3000:], file=sys.stderr)
+        raise
     finally:
         server.terminate()
         server.wait(timeout=10)
+        log.seek(0)
+        lines = log.read().splitlines()
+        log.close()
+        if lines:
+            print(f"server log: {len(lines)} lines, last: {lines[-1][:200]}", file=sys.stderr)
         shutil.rmtree(folder, ignore_errors=True)
     print(json.dumps(result, indent=2))
     return 0 if result["errors"] == 0 and result["inconsistent"] == 0 else 1

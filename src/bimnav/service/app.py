@@ -172,6 +172,7 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
     config = config or MissionConfig(outputs={"figures": False})
     store = ModelStore(settings, config)
     limiter = anyio.CapacityLimiter(settings.plan_threads)
+    change_limiter = anyio.CapacityLimiter(2)  # changes are short: never queued behind the plans
     app = FastAPI(title="bimnav", version=__version__,
                   description="Safe robot paths on building models, with live scene changes. "
                               "Send 'Authorization: Bearer TOKEN'; changes need a write token.")
@@ -185,10 +186,11 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
 
     reader, writer = Depends(scope("read")), Depends(scope("write"))
 
-    async def in_thread(fn: Callable[[], Any], timeout: float | None = None) -> Any:
+    async def in_thread(fn: Callable[[], Any], timeout: float | None = None,
+                        threads: anyio.CapacityLimiter | None = None) -> Any:
         try:
             with anyio.fail_after(timeout if timeout is not None else math.inf):
-                return await anyio.to_thread.run_sync(fn, limiter=limiter, abandon_on_cancel=True)
+                return await anyio.to_thread.run_sync(fn, limiter=threads or limiter, abandon_on_cancel=True)
         except TimeoutError:
             raise BusyError(f"the request took longer than {settings.request_timeout_s:g} s",
                             "lower the planner's time budget or try again later") from None
@@ -295,7 +297,7 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
             storey, version = store.apply(e, req.storey, batch, req.base_version)
             return schemas.ChangeResponse(model=name, storey=storey, scene_version=version)
 
-        return await in_thread(run, settings.request_timeout_s)
+        return await in_thread(run, settings.request_timeout_s, change_limiter)
 
     def floor_file(kind: Literal["map", "danger_mask"]) -> Callable:
         async def endpoint(name: str, storey: str | None = None,

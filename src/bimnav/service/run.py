@@ -54,7 +54,7 @@ def make_server(settings: ServiceSettings, config: MissionConfig | None, tokens:
     import uvicorn
 
     app = create_app(settings, config, tokens)
-    cfg = uvicorn.Config(app, log_level=log_level, access_log=False, timeout_keep_alive=5,
+    cfg = uvicorn.Config(app, log_level=log_level, access_log=False, timeout_keep_alive=30,
                          limit_concurrency=1000, lifespan="off")
     return uvicorn.Server(cfg)
 
