@@ -5,7 +5,8 @@
 
 A seeded floor of rooms (walls every 10 m with 1 m doors, ``--objects`` boxes and discs) at
 5 cm cells, ``size`` x ``size`` cells. One object (a 1.0 x 0.8 m pallet) is moved by 0.5 m.
-Measured, median of ``--repeat`` rounds after a warm-up, all in one process:
+Measured in ``--repeat`` interleaved rounds after a warm-up, all in one process (ratios: the
+median of the per-round ratios, so load from other processes hits both sides alike):
 
 ``field-full``      the danger-weighted repulsive field + smoothing built from scratch (what
                     every plan did before LiveMap)
@@ -72,16 +73,6 @@ def rooms_scene(size: int = 2000, n_objects: int = 300, seed: int = 0) -> Scene:
     return Scene(objects=objs, storeys=[Storey("Level 1", 0.0)], source="rooms", format="bimnav-scene")
 
 
-def _median(fn, repeat: int) -> tuple[float, list[float]]:
-    fn()
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times), times
-
-
 def bench_live(size: int = 2000, repeat: int = 3, planner: str = "mha", n_objects: int = 300) -> list[dict]:
     scene = rooms_scene(size, n_objects)
     cfg = MissionConfig(planners=(planner,), baseline=None, outputs={"figures": False})
@@ -106,10 +97,21 @@ def bench_live(size: int = 2000, repeat: int = 3, planner: str = "mha", n_object
         floor = prepare_floor(scene, cfg)
         plan_floor(floor, start, goal, cfg)
 
-    field_s, _ = _median(lambda: repulsive_potential(labels, coef, grid.resolution, fp), repeat)
-    update_s, _ = _median(move, repeat)
-    replan_s, _ = _median(change_replan, repeat)
-    cold_s, _ = _median(cold, repeat)
+    # interleaved rounds: each measures all four, so load from other processes hits them alike;
+    # the ratios are medians of the per-round ratios
+    steps = {"field": lambda: repulsive_potential(labels, coef, grid.resolution, fp), "update": move,
+             "replan": change_replan, "cold": cold}
+    for fn in steps.values():
+        fn()  # warm-up
+    times: dict[str, list[float]] = {k: [] for k in steps}
+    for _ in range(repeat):
+        for k, fn in steps.items():
+            t = time.perf_counter()
+            fn()
+            times[k].append(time.perf_counter() - t)
+    field_s, update_s, replan_s, cold_s = (statistics.median(times[k]) for k in ("field", "update", "replan", "cold"))
+    update_ratio = statistics.median(u / f for u, f in zip(times["update"], times["field"]))
+    replan_ratio = statistics.median(r / c for r, c in zip(times["replan"], times["cold"]))
     # correctness: the incremental state against a from-scratch build of the moved scene
     full = floorplan(live.scene, storey="Level 1", resolution=RES, band=Band(), door_states=None)
     same = bool(np.array_equal(full.walkable, live.grid.walkable) and np.array_equal(full.labels, live.grid.labels))
@@ -120,9 +122,9 @@ def bench_live(size: int = 2000, repeat: int = 3, planner: str = "mha", n_object
     rows = [{"kind": "live", "case": case, "planner": planner, "cells": int(grid.walkable.size),
              "objects": len(scene.objects), "field_full_s": field_s, "update_s": update_s, "cold_plan_s": cold_s,
              "change_replan_s": replan_s, "grid_equal": same, "field_max_abs_error": err},
-            {"kind": "ratio", "case": case, "ratio": "update / full field build", "value": update_s / field_s,
+            {"kind": "ratio", "case": case, "ratio": "update / full field build", "value": update_ratio,
              "target": 0.05},
-            {"kind": "ratio", "case": case, "ratio": f"change+replan / cold plan ({planner})", "value": replan_s / cold_s,
+            {"kind": "ratio", "case": case, "ratio": f"change+replan / cold plan ({planner})", "value": replan_ratio,
              "target": 0.25}]
     return rows
 

@@ -63,7 +63,7 @@ def _pct(values: list[float], q: float) -> float:
     if not values:
         return float("nan")
     values = sorted(values)
-    return values[min(len(values) - 1, int(round(q / 100 * (len(values) - 1))))]
+    return values[min(len(values) - 1, round(q / 100 * (len(values) - 1)))]
 
 
 async def _run(url: str, clients: int, requests: int, seed: int, pid: int, warmup: int) -> dict:
@@ -176,7 +176,7 @@ def main(argv: list[str] | None = None) -> int:
     cmd = [sys.executable, "-m", "bimnav.cli", "serve", "--models-dir", str(folder), "--port", str(port),
            "--log-level", "warning", "--plan-threads", str(args.plan_threads),
            "--max-plans-per-model", str(max(args.clients, 4))]
-    log = open(folder / "server.log", "w+")
+    log = open(folder / "server.log", "w+")  # noqa: SIM115  (the server writes to it until the end)
     server = subprocess.Popen(cmd, env=env, stderr=log, stdout=log, text=True)
     url = f"http://127.0.0.1:{port}"
     try:

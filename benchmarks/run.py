@@ -133,6 +133,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--memory-size", type=int, default=None,
                         help="office size for the peak-memory probes (default: the largest size; 0: skip)")  # fmt: skip
     parser.add_argument("--no-first-call", action="store_true", help="skip the fresh-process JIT cost probes")
+    parser.add_argument("--live", type=int, default=0, metavar="SIZE",
+                        help="also time LiveMap: move one object + replan on a SIZE x SIZE floor (0: skip)")
     parser.add_argument("--json", metavar="FILE", help="also write the JSON lines to FILE")
     args = parser.parse_args(argv)
 
@@ -155,6 +157,13 @@ def main(argv: list[str] | None = None) -> int:
             emit(row)
     for case in benchmark_cases(sizes=tuple(sizes), random_size=random_size):
         rows.extend(bench_case(case, args.repeat, args.dijkstra_max, emit))
+    if args.live:
+        from .live import bench_live
+
+        for planner in ("mha", "cost"):
+            for row in bench_live(args.live, max(2, args.repeat // 2), planner):
+                rows.append(row)
+                emit(row)
     memory_size = max(sizes) if args.memory_size is None else args.memory_size
     if memory_size:
         for planner in ["astar", "astar-unit", "pyastar2d", "mhastar-shared", "mhastar-independent", "cost_astar",

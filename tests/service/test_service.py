@@ -216,3 +216,19 @@ def test_the_server_refuses_to_start_without_tokens(models, tmp_path):
     bad.write_text(f"{WRITE} admin\n", encoding="utf-8")
     r = _serve("--models-dir", str(models), "--tokens", str(bad), env=env)
     assert r.returncode == 2 and "expected 'TOKEN read' or 'TOKEN write'" in r.stderr
+
+
+def test_the_ros2_example_client_talks_to_the_service(server, monkeypatch):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("ros2_client", ROOT / "examples" / "ros2_client.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    with mod.client(server, WRITE) as http:
+        msg, version = mod.plan_path(http, "corridor.json", (0.8, 1.25), (8.75, 8.3))
+        assert msg["header"]["frame_id"] == "map" and len(msg["poses"]) > 10
+        new = mod.report_change(http, "corridor.json", {"op": "danger", "family": "Grinder", "danger": 1.0})
+        assert new == version + 1
+        assert mod.plan_path(http, "corridor.json", (0.8, 1.25), (8.75, 8.3))[1] == new
+        with pytest.raises(ValueError, match="400: start"):
+            mod.plan_path(http, "corridor.json", (0.8, 5.0), (8.75, 8.3))
