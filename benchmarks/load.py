@@ -124,6 +124,8 @@ async def _run(url: str, clients: int, requests: int, seed: int, pid: int, warmu
             counter["done"] += 1
             if counter["done"] == warmup:
                 rss["after_warmup_mib"] = _rss_mib(pid)
+            if counter["done"] % max(1, requests // 4) == 0:
+                rss.setdefault("rss_mib_by_request", {})[counter["done"]] = round(_rss_mib(pid), 1)
 
         async def worker() -> None:
             while counter["sent"] < requests:
