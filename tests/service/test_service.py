@@ -232,3 +232,30 @@ def test_the_ros2_example_client_talks_to_the_service(server, monkeypatch):
         assert mod.plan_path(http, "corridor.json", (0.8, 1.25), (8.75, 8.3))[1] == new
         with pytest.raises(ValueError, match="400: start"):
             mod.plan_path(http, "corridor.json", (0.8, 5.0), (8.75, 8.3))
+
+
+@pytest.mark.slow
+def test_busy_model_is_503_and_health_answers_meanwhile(models):
+    import time
+
+    settings = ServiceSettings(models_dir=models, max_plans_per_model=1, request_timeout_s=30)
+    fine = MissionConfig(floor={"resolution_m": 0.01}, outputs={"figures": False})  # 1200 x 600 cells: a slow first plan
+    running = ServerThread(settings, fine, tokens=[Token(WRITE.encode(), "write")])
+    with running as url:
+        store = running.server.config.app.app.state.store  # the app inside its body-limit wrapper
+        first: list = []
+        t = threading.Thread(target=lambda: first.append(client(url).post("/v1/plan", json={**PLAN, "model": "rooms2.json"})))
+        t.start()
+        for _ in range(500):
+            e = store._entries.get("rooms2.json")
+            if e is not None and e.running == 1:
+                break
+            time.sleep(0.01)
+        busy = client(url).post("/v1/plan", json={**PLAN, "model": "rooms2.json"})
+        t0 = time.perf_counter()
+        assert client(url, None).get("/v1/health").status_code == 200
+        health_s = time.perf_counter() - t0
+        t.join()
+        assert "is busy: 1 plans running (the limit is 1)" in error_of(busy, 503)
+        assert health_s < 2.0
+        assert first[0].status_code == 200, first[0].text
