@@ -127,3 +127,20 @@ def test_change_errors_are_one_line_and_nothing_is_applied():
         live.apply([{"op": "add", "id": "x", "family": "Pallet", "box": {"x": 3, "y": 1, "width": 0.5, "depth": 0.5}}])
     with pytest.raises(ConflictError, match="version 1, not 0"):
         live.apply([{"op": "remove", "id": "x"}], base_version=0)
+
+
+def test_ifc_doors_and_meshes_update_like_a_rebuild():
+    from bimnav.examples import example_path, load_missions
+
+    doors = load_missions()["scenario2"]["doors"]
+    live = LiveMap(example_path("suite_scenario2.ifc"), MissionConfig())
+    live.repulsive("mha"), live.repulsive("mha_unsmoothed")
+    furniture = [o for o in live.scene.objects if o.role == "obstacle" and o.ifc_class == "IfcFurniture"]
+    live.apply([{"op": "door", "id": doors["side"]["global_id"], "state": "closed"}])
+    assert_same(live)
+    live.apply([{"op": "move", "id": furniture[0].global_id, "dx": 0.3, "dy": -0.2}])
+    assert_same(live)
+    live.apply([{"op": "door", "id": doors["side"]["name"], "state": "open"},
+                {"op": "remove", "id": furniture[1].global_id}])
+    assert_same(live)
+    assert live.version == 3
