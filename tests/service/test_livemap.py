@@ -135,7 +135,7 @@ def test_ifc_doors_and_meshes_update_like_a_rebuild():
     doors = load_missions()["scenario2"]["doors"]
     live = LiveMap(example_path("suite_scenario2.ifc"), MissionConfig())
     live.repulsive("mha"), live.repulsive("mha_unsmoothed")
-    furniture = [o for o in live.scene.objects if o.role == "obstacle" and o.ifc_class == "IfcFurniture"]
+    furniture = [o for o in live.scene.objects if o.role == "obstacle" and o.global_id and "Wall" not in (o.ifc_class or "")]
     live.apply([{"op": "door", "id": doors["side"]["global_id"], "state": "closed"}])
     assert_same(live)
     live.apply([{"op": "move", "id": furniture[0].global_id, "dx": 0.3, "dy": -0.2}])
