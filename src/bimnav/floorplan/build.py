@@ -304,40 +304,50 @@ def _on_supporting_slabs(scene: Scene, space_geoms: list, floor_z: float) -> tup
     return [carried], "spaces on slabs"
 
 
-def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: float = 0.05,
-              band: Band = Band(), door_states: Mapping[str, str] | None = None,
-              margin: float = 0.25, max_cells: int = MAX_CELLS,
-              progress: Callable[[str], None] | None = None) -> Grid:
-    """Rasterise one storey of a scene into a walkable mask and an object-label grid.
+@dataclass
+class FloorLayers:
+    """What a floor plan is rasterised from, before rasterising: the frame and the geometry layers.
 
-    Parameters
-    ----------
-    scene
-        A loaded model (see :func:`bimnav.load`).
-    storey
-        Storey name or elevation in metres; None picks the lowest storey with walkable space.
-    resolution
-        Cell size in metres.
-    band
-        The robot's height band above the floor.
-    door_states
-        ``{GlobalId | name | family | "*": "open" | "closed"}``; doors are open by default.
-    margin
-        Metres of border around the floor area.
-    progress
-        Called with one-line messages about the work being done.
-
-    Returns
-    -------
-    Grid
-        ``walkable`` is floor area (spaces, or slabs where a storey has no spaces, plus open
-        door passages) minus every obstacle inside the band; ``labels`` names the object in
-        each occupied cell (open doors included, though they stay walkable). ``metadata`` has
-        ``floor_z``, ``band`` (absolute z), ``blocking_ids``, ``door_ids``, ``open_door_ids``,
-        ``closed_door_ids``, ``stair_ids`` and ``window_ids``.
+    :func:`floorplan` rasterises it in one go; :class:`bimnav.mission.LiveMap` keeps it to
+    re-rasterise only the cells a scene change touches. ``open_doors``, ``passages`` (unfilled
+    openings at floor level), ``voids`` and ``blocking`` are ``(object, plan geometry)`` pairs in
+    scene order (later objects win a shared cell); ``area_geoms`` are the floor areas without
+    the door passages.
     """
-    if scene.raster is not None:
-        return scene.raster
+
+    storey_name: str | None
+    floor_z: float
+    z_lo: float
+    z_hi: float
+    step_height: float
+    area_source: str
+    area_geoms: list
+    areas: list
+    open_doors: list
+    passages: list
+    voids: list
+    blocking: list
+    skipped: list
+    door_ids: list[int]
+    closed_ids: list[int]
+    origin: tuple[float, float]
+    shape: tuple[int, int]
+    resolution: float
+
+    @property
+    def area(self):
+        """The walkable floor area: spaces or slabs plus door passages and openings, minus voids."""
+        area = shapely.union_all(self.area_geoms + [g for _, g in self.open_doors] + [g for _, g in self.passages])
+        if self.voids:
+            area = shapely.difference(area, shapely.union_all([g for _, g in self.voids]))
+        return area
+
+
+def floor_layers(scene: Scene, *, storey: str | float | None = None, resolution: float = 0.05,
+                 band: Band = Band(), door_states: Mapping[str, str] | None = None,
+                 margin: float = 0.25, max_cells: int = MAX_CELLS,
+                 progress: Callable[[str], None] | None = None) -> FloorLayers:
+    """The layers :func:`floorplan` rasterises (same parameters; not for pre-rasterised scenes)."""
     if not (np.isfinite(resolution) and resolution > 0):
         raise InputError(f"resolution must be a positive number of metres, got {resolution!r}")
     check_door_states(scene, door_states)
@@ -376,7 +386,7 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
     closed_ids: list[int] = []
     for o in doors:
         if door_state(o, door_states) == "open":
-            geom = _door_passage(o, z_lo, z_hi, extra=extra)
+            geom = door_passage(o, z_lo, z_hi, resolution)
             if _valid(geom):
                 open_doors.append((o, geom))
         else:
@@ -405,32 +415,114 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
             climbable.setdefault(host, []).append(geom)
     blocking: list[tuple[SceneObject, object]] = []
     for o, geom in zip(candidates, cut, strict=True):
-        if o.role == "stair" and _valid(geom):
-            geom = plan_area(o)  # a ground robot neither climbs a stair nor drives under it
-        if o.role == "door" and o.mesh is not None and _valid(o.footprint):
-            geom = shapely.union(geom, o.footprint) if _valid(geom) else o.footprint  # the whole opening
-        if _valid(geom) and o.global_id in climbable:
-            geom = shapely.difference(geom, shapely.union_all(climbable[o.global_id]))
-        if _valid(geom) and shapely.area(geom) > 0:
+        geom = blocking_geometry(o, geom, climbable.get(o.global_id) if o.global_id else None)
+        if geom is not None:
             blocking.append((o, geom))
         elif o.storey == storey_name or o.storey is None:
             skipped.append((o, "outside the height band"))
 
-    area = shapely.union_all(area_geoms + [g for _, g in open_doors] + [g for _, g in passages])
-    if voids:
-        holes = shapely.union_all([g for _, g in voids])
-        area = shapely.difference(area, holes)
-        if shapely.is_empty(area):
-            raise StoreyError(f"storey {storey_name!r} is all void (openings, stair wells)", "choose another storey")
-    origin, shape = grid_frame(area.bounds, resolution, margin, max_cells)
+    layers = FloorLayers(storey_name=storey_name, floor_z=floor_z, z_lo=z_lo, z_hi=z_hi,
+                         step_height=band.step_height, area_source=area_source, area_geoms=area_geoms, areas=areas,
+                         open_doors=open_doors, passages=passages, voids=voids, blocking=blocking, skipped=skipped,
+                         door_ids=[o.id for o in doors], closed_ids=closed_ids, origin=(0.0, 0.0), shape=(0, 0),
+                         resolution=resolution)
+    area = layers.area
+    if shapely.is_empty(area):
+        raise StoreyError(f"storey {storey_name!r} is all void (openings, stair wells)", "choose another storey")
+    layers.origin, layers.shape = grid_frame(area.bounds, resolution, margin, max_cells)
+    return layers
+
+
+def door_passage(obj: SceneObject, z_lo: float, z_hi: float, resolution: float):
+    """The passage an open door leaves at ``resolution`` (see :func:`_door_passage`)."""
+    return _door_passage(obj, z_lo, z_hi, extra=max(resolution, 0.05))
+
+
+def blocking_geometry(obj: SceneObject, geom, climbable: list | None = None):
+    """What a blocking object occupies given its cut at the band (None: nothing).
+
+    A stair blocks its whole plan (a ground robot neither climbs it nor drives under it); a
+    closed door its whole opening; a wall's low sill under a floor-level opening
+    (``climbable``) is driven over.
+    """
+    if obj.role == "stair" and _valid(geom):
+        geom = plan_area(obj)
+    if obj.role == "door" and obj.mesh is not None and _valid(obj.footprint):
+        geom = shapely.union(geom, obj.footprint) if _valid(geom) else obj.footprint
+    if _valid(geom) and climbable:
+        geom = shapely.difference(geom, shapely.union_all(climbable))
+    return geom if _valid(geom) and shapely.area(geom) > 0 else None
+
+
+def layers_metadata(layers: FloorLayers, scene: Scene) -> dict:
+    """The :attr:`Grid.metadata` of a floor plan rasterised from ``layers``."""
+    blocking_ids = sorted({o.id for o, _ in layers.blocking})
+    metadata = {"floor_z": layers.floor_z, "band": [layers.z_lo, layers.z_hi], "step_height": layers.step_height,
+                "floor_area_from": layers.area_source,
+                "blocking_ids": blocking_ids,
+                "door_ids": list(layers.door_ids),
+                "open_door_ids": [o.id for o, _ in layers.open_doors],
+                "closed_door_ids": list(layers.closed_ids),
+                "opening_ids": [o.id for o, _ in layers.passages],
+                "void_ids": [o.id for o, _ in layers.voids],
+                "stair_ids": [i for i in blocking_ids if scene.objects[i].role == "stair"],
+                "window_ids": [i for i in blocking_ids if ROLE_POLICY[scene.objects[i].role].draw == "window"]}
+    metadata["audit"] = floor_audit(scene, layers.storey_name, layers.blocking,
+                                    [*layers.open_doors, *layers.passages], layers.voids, layers.skipped, layers.areas)
+    return metadata
+
+
+def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: float = 0.05,
+              band: Band = Band(), door_states: Mapping[str, str] | None = None,
+              margin: float = 0.25, max_cells: int = MAX_CELLS,
+              progress: Callable[[str], None] | None = None) -> Grid:
+    """Rasterise one storey of a scene into a walkable mask and an object-label grid.
+
+    Parameters
+    ----------
+    scene
+        A loaded model (see :func:`bimnav.load`).
+    storey
+        Storey name or elevation in metres; None picks the lowest storey with walkable space.
+    resolution
+        Cell size in metres.
+    band
+        The robot's height band above the floor.
+    door_states
+        ``{GlobalId | name | family | "*": "open" | "closed"}``; doors are open by default.
+    margin
+        Metres of border around the floor area.
+    progress
+        Called with one-line messages about the work being done.
+
+    Returns
+    -------
+    Grid
+        ``walkable`` is floor area (spaces, or slabs where a storey has no spaces, plus open
+        door passages) minus every obstacle inside the band; ``labels`` names the object in
+        each occupied cell (open doors included, though they stay walkable). ``metadata`` has
+        ``floor_z``, ``band`` (absolute z), ``blocking_ids``, ``door_ids``, ``open_door_ids``,
+        ``closed_door_ids``, ``stair_ids`` and ``window_ids``.
+    """
+    if scene.raster is not None:
+        return scene.raster
+    layers = floor_layers(scene, storey=storey, resolution=resolution, band=band, door_states=door_states,
+                          margin=margin, max_cells=max_cells, progress=progress)
     if progress:
-        progress(f"rasterising {len(blocking)} obstacles on a {shape[0]} x {shape[1]} grid at {resolution} m")
-    floor = rasterize(area, origin, shape, resolution)
+        progress(f"rasterising {len(layers.blocking)} obstacles on a {layers.shape[0]} x {layers.shape[1]} grid "
+                 f"at {resolution} m")
+    return layers_grid(layers, scene)[0]
+
+
+def layers_grid(layers: FloorLayers, scene: Scene) -> tuple[Grid, np.ndarray]:
+    """Rasterise ``layers``: the floor plan and its floor-area mask (before obstacles)."""
+    origin, shape, resolution = layers.origin, layers.shape, layers.resolution
+    floor = rasterize(layers.area, origin, shape, resolution)
     labels = np.full(shape, NO_OBJECT, dtype=np.int32)
-    for o, geom in [*open_doors, *passages]:
+    for o, geom in [*layers.open_doors, *layers.passages]:
         labels[rasterize(geom, origin, shape, resolution) & floor] = o.id
     occupied = np.zeros(shape, dtype=bool)
-    for o, geom in blocking:
+    for o, geom in layers.blocking:
         cells = rasterize(geom, origin, shape, resolution, all_touched=True)
         labels[cells] = o.id
         occupied |= cells
@@ -438,20 +530,14 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
     if not walkable.any():
         raise StoreyError("the floor plan has no walkable cell left after placing obstacles",
                           "check the robot height band and the resolution")
-    blocking_ids = sorted({o.id for o, _ in blocking})
-    metadata = {"floor_z": floor_z, "band": [z_lo, z_hi], "step_height": band.step_height,
-                "floor_area_from": area_source,
-                "blocking_ids": blocking_ids,
-                "door_ids": [o.id for o in doors],
-                "open_door_ids": [o.id for o, _ in open_doors],
-                "closed_door_ids": closed_ids,
-                "opening_ids": [o.id for o, _ in passages],
-                "void_ids": [o.id for o, _ in voids],
-                "stair_ids": [i for i in blocking_ids if scene.objects[i].role == "stair"],
-                "window_ids": [i for i in blocking_ids if ROLE_POLICY[scene.objects[i].role].draw == "window"]}
-    metadata["audit"] = floor_audit(scene, storey_name, blocking, [*open_doors, *passages], voids, skipped, areas)
-    return Grid(resolution=resolution, origin=origin, walkable=walkable, labels=labels,
-                objects=scene.objects, storey=storey_name, metadata=metadata)
+    grid = Grid(resolution=resolution, origin=origin, walkable=walkable, labels=labels,
+                objects=scene.objects, storey=layers.storey_name, metadata=layers_metadata(layers, scene))
+    return grid, floor
+
+
+def band_cut(obj: SceneObject, z_lo: float, z_hi: float, use_cache: bool = True):
+    """What one blocking object occupies on a floor cut at ``z_lo .. z_hi`` (None: nothing)."""
+    return blocking_geometry(obj, _band_footprints([obj], z_lo, z_hi, use_cache)[0])
 
 
 def _voids(scene: Scene, storey_name: str | None, floor_z: float, z_lo: float) -> list[tuple[SceneObject, object]]:

@@ -30,7 +30,7 @@ Every planner searches the same configuration space: the robot radius and the ke
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from dataclasses import field as dataclass_field
 from typing import Any, Literal
@@ -41,7 +41,14 @@ from pydantic import Field
 from .. import search
 from .._settings import Settings
 from ..errors import InputError, NoPathError
-from ..fields import FieldParams, PotentialFields, build_fields, emitter_labels, mha_guides, object_coefficients
+from ..fields import (
+    FieldParams,
+    PotentialFields,
+    build_fields,
+    emitter_labels,
+    mha_guides,
+    object_coefficients,
+)
 from ..floorplan import clearance_map, configuration_space, mission_cells
 from ..grid import Grid
 from ..metrics import closest_approaches, exposure_field, hazard_clearance, path_exposure_m, path_metrics
@@ -79,6 +86,8 @@ def inflation_costmap(clearance: np.ndarray, robot_radius: float, params: Nav2Pa
     cost = np.where(d <= params.inflation_radius_m, 252.0 * np.exp(-params.cost_scaling_factor * (d - robot_radius)), 0.0)
     cost = np.where(d <= robot_radius, 253.0, cost)
     return np.where(d <= 0, 254.0, cost)
+
+FieldSource = Callable[[PlannerSpec, FieldParams, tuple[int, int]], PotentialFields]
 
 
 class SearchParams(Settings):
@@ -170,7 +179,8 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
          keep_out: Mapping[float | str, float] | None = None, max_detour: float | None = None,
          safety: SafetyConfig | None = None, nav2: Nav2Params | None = None,
          family_margins: Mapping[str, float] | None = None, constraint: KeepOut | None = None,
-         exposure: np.ndarray | None = None) -> Plan:
+         exposure: np.ndarray | None = None, coefficients: Mapping[int, float] | None = None,
+         fields_source: FieldSource | None = None) -> Plan:
     """Plan one mission on a grid with one planner of the registry.
 
     Parameters
@@ -202,6 +212,10 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
         ``{family: metres}`` from the danger file's ``keep_out_m``.
     constraint, exposure
         The mission's keep-out constraint and exposure field, to reuse across planners.
+    coefficients, fields_source
+        Kept state to reuse (:class:`bimnav.mission.LiveMap` passes them): the emitter
+        coefficients of this planner, and a callable ``(spec, field_params, goal) ->
+        PotentialFields`` that returns the fields without rebuilding them.
 
     Raises
     ------
@@ -246,8 +260,9 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
         fp = fp.model_copy(update={"smoothing_sigma_m": 0.0})
     if spec.search in ("cost", "budget", "nav2"):  # they read only the repulsive potential: skip the walk
         fp = fp.model_copy(update={"attraction": "euclidean"})
-    coefficients = object_coefficients(grid, dangers if spec.danger_weighted else None, fp.default_danger,
-                                       fp.boundary_danger)
+    if coefficients is None:
+        coefficients = object_coefficients(grid, dangers if spec.danger_weighted else None, fp.default_danger,
+                                           fp.boundary_danger)
     common: dict[str, Any] = dict(allow_corner_cutting=sp.allow_corner_cutting, max_expansions=sp.max_expansions,
                                   time_budget_s=sp.time_budget_s)
     t0 = time.perf_counter()
@@ -273,8 +288,11 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
         result = search.cost_astar(region, start, goal, np.minimum(costmap, 252.0) / 252.0,
                                    alpha=n2.cost_travel_multiplier, heuristic=sp.heuristic, **common)
     else:
-        fields = build_fields(emitter_labels(grid), goal, coefficients, grid.resolution, fp,
-                              walkable=region, allow_corner_cutting=sp.allow_corner_cutting)
+        if fields_source is not None:
+            fields = fields_source(spec, fp, goal)
+        else:
+            fields = build_fields(emitter_labels(grid), goal, coefficients, grid.resolution, fp,
+                                  walkable=region, allow_corner_cutting=sp.allow_corner_cutting)
         if spec.search == "mha":
             result = search.mhastar(region, start, goal,
                                     heuristics=mha_guides(fields, start, grid.resolution, sp.apf_weight),
