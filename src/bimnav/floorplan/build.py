@@ -21,9 +21,9 @@ import numpy as np
 import shapely
 
 from ..errors import InputError, StoreyError
+from ..geometry.rasterize import MAX_CELLS, grid_frame, rasterize, rasterize_objects
 from ..grid import NO_OBJECT, Grid
 from ..scene import Scene, SceneObject
-from ..geometry.rasterize import MAX_CELLS, grid_frame, rasterize
 from .storey import floor_height, select_storey
 
 BLOCKING_ROLES = ("obstacle", "stair", "window")
@@ -314,13 +314,10 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
         progress(f"rasterising {len(blocking)} obstacles on a {shape[0]} x {shape[1]} grid at {resolution} m")
     floor = rasterize(area, origin, shape, resolution)
     labels = np.full(shape, NO_OBJECT, dtype=np.int32)
-    for o, geom in open_doors:
-        labels[rasterize(geom, origin, shape, resolution)] = o.id
+    rasterize_objects([g for _, g in open_doors], [o.id for o, _ in open_doors], origin, shape, resolution, labels)
     occupied = np.zeros(shape, dtype=bool)
-    for o, geom in blocking:
-        cells = rasterize(geom, origin, shape, resolution, all_touched=True)
-        labels[cells] = o.id
-        occupied |= cells
+    rasterize_objects([g for _, g in blocking], [o.id for o, _ in blocking], origin, shape, resolution, labels,
+                      all_touched=True, covered=occupied)
     walkable = floor & ~occupied
     if not walkable.any():
         raise StoreyError("the floor plan has no walkable cell left after placing obstacles",
