@@ -3,23 +3,58 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.colors import ListedColormap  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
+from .._files import atomic_path
+from ..grid import Grid
 
-from ..grid import Grid  # noqa: E402
-from .._files import atomic_path  # noqa: E402
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+# Matplotlib is imported when a figure is drawn, not when this module is (a plan without
+# figures never pays for it), and figures are plain ``Figure`` objects drawn on the Agg canvas
+# when saved: no pyplot, no global backend switch (``matplotlib.use``), nothing left open.
 
 PATH_COLOURS = ("#1f77b4", "#2ca02c", "#9467bd", "#d62728", "#ff7f0e", "#17becf")
-DANGER_CMAP = plt.get_cmap("YlOrRd")
-#: tab20 without its greens, which are kept for open (passable) doors
-CLASS_COLOURS = tuple(plt.get_cmap("tab20")(k) for k in range(20) if k not in (4, 5))
+
+
+@lru_cache(maxsize=1)
+def _danger_cmap():
+    import matplotlib
+
+    return matplotlib.colormaps["YlOrRd"]
+
+
+@lru_cache(maxsize=1)
+def _class_colours() -> tuple:
+    """tab20 without its greens, which are kept for open (passable) doors."""
+    import matplotlib
+
+    tab20 = matplotlib.colormaps["tab20"]
+    return tuple(tab20(k) for k in range(20) if k not in (4, 5))
+
+
+def _listed(colours):
+    from matplotlib.colors import ListedColormap
+
+    return ListedColormap(colours)
+
+
+def _patch(**kwargs):
+    from matplotlib.patches import Patch
+
+    return Patch(**kwargs)
+
+
+def new_figure(figsize: tuple[float, float]) -> Figure:
+    """A matplotlib ``Figure`` not registered with pyplot (saved through the Agg canvas)."""
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=figsize)
 
 
 #: larger grids are drawn block-reduced to at most this many cells a side (memory, speed)
@@ -50,7 +85,7 @@ def _show(ax, grid: Grid, a: np.ndarray, reduce: str = "max", **kwargs):
 
 def _base(ax, grid: Grid) -> None:
     """Floor (white), outside/unknown (dark grey)."""
-    _show(ax, grid, grid.walkable | (grid.labels >= 0), reduce="min", cmap=ListedColormap(["#3a3a3a", "#ffffff"]),
+    _show(ax, grid, grid.walkable | (grid.labels >= 0), reduce="min", cmap=_listed(["#3a3a3a", "#ffffff"]),
           vmin=0, vmax=1)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -66,7 +101,7 @@ def draw_objects_by_danger(ax, grid: Grid, coefficients: Mapping[int, float]) ->
             lut[obj_id] = c
     occupied = (grid.labels >= 0) & ~grid.walkable
     values = np.where(occupied, lut[np.clip(grid.labels, 0, len(grid.objects))], np.nan)
-    _show(ax, grid, values, cmap=DANGER_CMAP, vmin=0, vmax=1)
+    _show(ax, grid, values, cmap=_danger_cmap(), vmin=0, vmax=1)
 
 
 def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int = 10):
@@ -79,7 +114,7 @@ def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int =
             fam = grid.objects[obj_id].family
             fams[fam] = max(c, fams.get(fam, 0.0))
     top = sorted(fams.items(), key=lambda kv: -kv[1])[:most]
-    handles = [Patch(color=DANGER_CMAP(c), label=f"{_short(f)} ({c:.2f})") for f, c in top]
+    handles = [_patch(color=_danger_cmap()(c), label=f"{_short(f)} ({c:.2f})") for f, c in top]
     if handles:
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
                   title="danger", title_fontsize=8, frameon=False)
@@ -97,13 +132,13 @@ def draw_objects_by_class(ax, grid: Grid) -> None:
     door = np.zeros(grid.shape, bool)
     for i in grid.metadata.get("open_door_ids", []):
         door |= grid.labels == i
-    _show(ax, grid, np.where(door, np.nan, values), cmap=ListedColormap(
-        [CLASS_COLOURS[k % len(CLASS_COLOURS)] for k in range(max(1, len(classes)))]), vmin=-0.5,
+    _show(ax, grid, np.where(door, np.nan, values), cmap=_listed(
+        [_class_colours()[k % len(_class_colours())] for k in range(max(1, len(classes)))]), vmin=-0.5,
         vmax=max(1, len(classes)) - 0.5)
-    handles = [Patch(color=CLASS_COLOURS[index[c] % len(CLASS_COLOURS)], label=c) for c in classes]
+    handles = [_patch(color=_class_colours()[index[c] % len(_class_colours())], label=c) for c in classes]
     if door.any():
-        _show(ax, grid, np.where(door, 1.0, np.nan), cmap=ListedColormap(["#7fd37f"]), alpha=0.8)
-        handles.append(Patch(color="#7fd37f", label="open door (passable)"))
+        _show(ax, grid, np.where(door, 1.0, np.nan), cmap=_listed(["#7fd37f"]), alpha=0.8)
+        handles.append(_patch(color="#7fd37f", label="open door (passable)"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
 
 
@@ -132,8 +167,7 @@ def _short(text: str, n: int = 34) -> str:
 def save(fig, path: str | Path) -> Path:
     """Save a figure atomically and close it."""
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=130, bbox_inches="tight", format="png")
-    plt.close(fig)
+        fig.savefig(tmp, dpi=130, format="png")  # the layout is fitted when drawn (tight_layout): one render
     return Path(path)
 
 
@@ -161,7 +195,7 @@ def _nice_step(raw: float) -> float:
 
 def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficients: Mapping[int, float],
                 field: np.ndarray | None = None, title: str = "",
-                goal_distance: np.ndarray | None = None, reached: np.ndarray | None = None) -> plt.Figure:
+                goal_distance: np.ndarray | None = None, reached: np.ndarray | None = None) -> Figure:
     """The floor plan with objects coloured by danger, the potential field (if given) and paths.
 
     ``goal_distance`` (metres, e.g. :attr:`bimnav.fields.PotentialFields.goal_distance`) is drawn
@@ -171,7 +205,8 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
     ncols = 2 if field is not None else 1
     rows, cols = grid.shape
     width = min(18.0, 5.5 * ncols * max(1.0, cols / max(rows, 1)) + 3.0)
-    fig, axes = plt.subplots(1, ncols, figsize=(width, 5.6), squeeze=False)
+    fig = new_figure((width, 5.6))
+    axes = fig.subplots(1, ncols, squeeze=False)
     ax = axes[0][0]
     draw_objects_by_danger(ax, grid, coefficients)
     for k, (label, wp) in enumerate(paths):
@@ -200,12 +235,13 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
 def draw_obstacles(ax, grid: Grid) -> None:
     """Occupied cells in translucent black, over a field."""
     occupied = (grid.labels >= 0) & ~grid.walkable
-    _show(ax, grid, np.where(occupied, 1.0, np.nan), cmap=ListedColormap(["#000000"]), alpha=0.55)
+    _show(ax, grid, np.where(occupied, 1.0, np.nan), cmap=_listed(["#000000"]), alpha=0.55)
 
 
-def field_figure(grid: Grid, field: np.ndarray, title: str, vmax: float | None = None) -> plt.Figure:
+def field_figure(grid: Grid, field: np.ndarray, title: str, vmax: float | None = None) -> Figure:
     rows, cols = grid.shape
-    fig, ax = plt.subplots(figsize=(min(12.0, 5.0 * max(1.0, cols / max(rows, 1)) + 1.5), 5.0))
+    fig = new_figure((min(12.0, 5.0 * max(1.0, cols / max(rows, 1)) + 1.5), 5.0))
+    ax = fig.subplots()
     im = draw_field(ax, grid, field, title, vmax)
     draw_obstacles(ax, grid)
     fig.colorbar(im, ax=ax, shrink=0.8, label="potential")
@@ -213,19 +249,21 @@ def field_figure(grid: Grid, field: np.ndarray, title: str, vmax: float | None =
     return fig
 
 
-def floorplan_figure(grid: Grid, title: str = "") -> plt.Figure:
+def floorplan_figure(grid: Grid, title: str = "") -> Figure:
     """The grid with objects coloured by IFC class and a legend (``floorplan.png``)."""
     rows, cols = grid.shape
-    fig, ax = plt.subplots(figsize=(min(14.0, 6.0 * max(1.0, cols / max(rows, 1)) + 3.0), 6.0))
+    fig = new_figure((min(14.0, 6.0 * max(1.0, cols / max(rows, 1)) + 3.0), 6.0))
+    ax = fig.subplots()
     draw_objects_by_class(ax, grid)
     ax.set_title(title, fontsize=9)
     fig.tight_layout()
     return fig
 
 
-def evaluation_figure(ev) -> plt.Figure:
+def evaluation_figure(ev) -> Figure:
     """Length ratio against ADO ratio per mission, one colour per safe planner."""
-    fig, ax = plt.subplots(figsize=(6.0, 4.5))
+    fig = new_figure((6.0, 4.5))
+    ax = fig.subplots()
     for k, (name, summary) in enumerate(ev.planners.items()):
         rows = [m["results"][name] for m in ev.missions]
         ax.scatter([r["length_ratio"] for r in rows], [r["ado_ratio"] for r in rows], s=18,
