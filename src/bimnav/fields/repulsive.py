@@ -46,7 +46,8 @@ def repulsive_field(labels: np.ndarray, coefficients: Mapping[int, float], resol
     k_rep, decay, epsilon
         Strength, decay length ``lambda`` in metres, and the value below which a term is cut
         off: each object's distance transform is computed only in a window of
-        :func:`repulsive_reach` around it, so many objects on a big floor stay cheap.
+        :func:`repulsive_reach` around it (one compiled pass over all objects), so many
+        objects on a big floor stay cheap.
 
     Returns
     -------
@@ -66,15 +67,20 @@ def repulsive_field(labels: np.ndarray, coefficients: Mapping[int, float], resol
         return field
     boxes = _bounding_boxes(labels, ids)
     rows, cols = labels.shape
+    order, windows, strengths, reaches = [], [], [], []
     for obj_id, (rs, cs) in boxes.items():
         c = float(coefficients[obj_id])
         reach = repulsive_reach(k_rep, c, decay, epsilon)
         pad = int(math.ceil(reach / resolution))
-        r0, r1 = max(0, rs.start - pad), min(rows, rs.stop + pad)
-        c0, c1 = max(0, cs.start - pad), min(cols, cs.stop + pad)
-        window = labels[r0:r1, c0:c1] != obj_id
-        dist = ndimage.distance_transform_edt(window, sampling=resolution).astype(np.float32)
-        term = np.float32(k_rep * c) * np.exp(-dist / np.float32(decay))
-        term[dist > reach] = 0.0
-        field[r0:r1, c0:c1] += term
+        order.append(obj_id)
+        windows.append((max(0, rs.start - pad), min(rows, rs.stop + pad), max(0, cs.start - pad), min(cols, cs.stop + pad)))
+        strengths.append(k_rep * c)
+        reaches.append(reach)
+    if order:
+        from ._repulsive_kernel import add_object_terms
+
+        # one compiled pass: each object's exact EDT in its own window (no Python per object)
+        add_object_terms(np.ascontiguousarray(labels), np.array(order, np.int64), np.array(windows, np.int64),
+                         np.array(strengths, np.float64), np.array(reaches, np.float64), float(resolution),
+                         float(decay), field)
     return field
