@@ -52,8 +52,7 @@ def add_object_terms(labels, ids, windows, strengths, reaches, resolution, decay
                     d = 0.0
                 elif d < _INF:
                     d += 1.0
-                if d < g[r, c]:
-                    g[r, c] = d
+                g[r, c] = min(g[r, c], d)
         f = np.empty(w, np.float64)
         v = np.empty(w, np.int64)
         z = np.empty(w + 1, np.float64)

@@ -71,7 +71,7 @@ def repulsive_field(labels: np.ndarray, coefficients: Mapping[int, float], resol
     for obj_id, (rs, cs) in boxes.items():
         c = float(coefficients[obj_id])
         reach = repulsive_reach(k_rep, c, decay, epsilon)
-        pad = int(math.ceil(reach / resolution))
+        pad = math.ceil(reach / resolution)
         order.append(obj_id)
         windows.append((max(0, rs.start - pad), min(rows, rs.stop + pad), max(0, cs.start - pad), min(cols, cs.stop + pad)))
         strengths.append(k_rep * c)
