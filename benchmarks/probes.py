@@ -126,13 +126,57 @@ def _memory(case_name: str, planner_name: str) -> dict:
     }
 
 
+def _ifc_load(path: str) -> dict:
+    """Seconds of bimnav's IFC load without its cache (parse, tessellate, objects), imports excluded."""
+    import ifcopenshell.geom  # noqa: F401 - imported before the clock, as in _ifc_iterator
+
+    from bimnav.io import load
+
+    t = time.perf_counter()
+    scene = load(path, cache=False)
+    return {"seconds": time.perf_counter() - t, "objects": len(scene.objects)}
+
+
+def _ifc_iterator(path: str) -> dict:
+    """Seconds of the bare ifcopenshell geometry iterator over the file (open + iterate), same settings."""
+    import ifcopenshell
+    import ifcopenshell.geom
+
+    from bimnav.io.ifc import GEOMETRY_SETTINGS
+
+    t = time.perf_counter()
+    model = ifcopenshell.open(path)
+    settings = ifcopenshell.geom.settings()
+    for name, value in GEOMETRY_SETTINGS.items():
+        settings.set(name, value)
+    it = ifcopenshell.geom.iterator(settings, model, 1)
+    shapes = 0
+    if it.initialize():
+        while True:
+            shape = it.get()
+            shape.geometry.verts, shape.geometry.faces  # noqa: B018 - what a reader reads
+            shapes += 1
+            if not it.next():
+                break
+    return {"seconds": time.perf_counter() - t, "shapes": shapes}
+
+
+def ifc_load_costs(path: str) -> dict:
+    """bimnav's cold load and the bare iterator on one file, each in a fresh process."""
+    return {"load_s": _spawn(["ifc-load", path])["seconds"], "iterator_s": _spawn(["ifc-iterator", path])["seconds"]}
+
+
 def main(argv: list[str]) -> None:
     if argv[:1] == ["first-call"]:
         print(json.dumps(_first_call()))
+    elif argv[:1] == ["ifc-load"] and len(argv) == 2:
+        print(json.dumps(_ifc_load(argv[1])))
+    elif argv[:1] == ["ifc-iterator"] and len(argv) == 2:
+        print(json.dumps(_ifc_iterator(argv[1])))
     elif argv[:1] == ["memory"] and len(argv) == 3:
         print(json.dumps(_memory(argv[1], argv[2])))
     else:
-        raise SystemExit("usage: python -m benchmarks.probes first-call | memory CASE PLANNER")
+        raise SystemExit("usage: python -m benchmarks.probes first-call | memory CASE PLANNER | ifc-load F | ifc-iterator F")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 """Benchmark the bimnav planners against pyastar2d and scipy's Dijkstra.
 
-    python -m benchmarks.run --size 2000
-    python -m benchmarks.run --sizes 400,1000,2000 --repeat 5 --json results.jsonl
+    python -m benchmarks.run                 # everything, issue 18's targets with PASS/FAIL at the end
+    python -m benchmarks.run --quick         # the same targets at smaller sizes (a couple of minutes)
+    python -m benchmarks.run --size 2000 --no-targets
 
 Prints one JSON line per measurement and a table at the end. Times are the median
 (and min) of ``--repeat`` wall-clock runs after one warm-up run, all in this
@@ -20,6 +21,7 @@ from .grids import Case, benchmark_cases
 from .fields import bench_fields
 from .planners import PLANNERS, inputs_for
 from .probes import first_call_costs, peak_memory
+from . import targets as T
 
 RATIOS = [
     ("astar-unit", "pyastar2d", "A* (pyastar2d model) / pyastar2d", 1.0),
@@ -122,6 +124,38 @@ def print_table(rows: list[dict]) -> None:
             print(f"{r['cache']:<14} {r['import_s']:>9.3f} {calls}")
 
 
+def _targets(rows: list[dict], args, emit) -> list[dict]:
+    """Issue 18's targets; the search ones come from the planner rows already measured."""
+    from .endtoend import shared_models
+
+    out: list[dict] = []
+
+    def add(new: list[dict] | dict) -> None:
+        for r in new if isinstance(new, list) else [new]:
+            out.append(r)
+            emit(r)
+
+    quick = args.quick
+    add(T.search_targets(rows))
+    add(T.fields_targets([2000] if quick else [2000, 4000], args.repeat))
+    add(T.raster_target())
+    models = shared_models()
+    if models:
+        stage_rows, e2e = T.end_to_end(models[:1] if quick else models, repeat=2 if quick else 3)
+        add(stage_rows)
+        add(e2e)
+        add(T.cold_load_target(models[-1] if quick else models[0]))
+    else:
+        print("note: no shared IFC models found; end-to-end and load targets skipped", file=sys.stderr)
+    add(T.first_demo_target(runs=2 if quick else 3))
+    growth_rows, growth_targets = T.growth([500, 1000, 2000] if quick else [500, 1000, 2000, 4000])
+    add(growth_rows)
+    add(growth_targets)
+    memory = T.memory_target(args.memory_size or (2000 if quick else 4000))
+    add(memory)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.run", description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, help="one office floor size (cells per side)")
@@ -134,7 +168,15 @@ def main(argv: list[str] | None = None) -> int:
                         help="office size for the peak-memory probes (default: the largest size; 0: skip)")  # fmt: skip
     parser.add_argument("--no-first-call", action="store_true", help="skip the fresh-process JIT cost probes")
     parser.add_argument("--json", metavar="FILE", help="also write the JSON lines to FILE")
+    parser.add_argument("--quick", action="store_true",
+                        help="smaller and fewer runs: offices 1000 and 2000, 3 repeats, growth over 500..2000, "
+                             "fields at 2000 only, the largest shared model only, memory at 2000")
+    parser.add_argument("--no-targets", action="store_true", help="only the planner table (no issue-18 targets)")
     args = parser.parse_args(argv)
+    if args.quick:
+        args.sizes, args.repeat, args.random_size, args.dijkstra_max = "1000,2000", min(args.repeat, 3), 0, 0
+        args.memory_size = 2000 if args.memory_size is None else args.memory_size
+        args.no_first_call = True
 
     sizes = [args.size] if args.size else [int(s) for s in args.sizes.split(",") if s]
     random_size = args.random_size if args.random_size and args.random_size in sizes else None
@@ -155,14 +197,17 @@ def main(argv: list[str] | None = None) -> int:
             emit(row)
     for case in benchmark_cases(sizes=tuple(sizes), random_size=random_size):
         rows.extend(bench_case(case, args.repeat, args.dijkstra_max, emit))
+    if not args.no_targets:
+        rows.extend(_targets(rows, args, emit))
     memory_size = max(sizes) if args.memory_size is None else args.memory_size
-    if memory_size:
+    if memory_size and args.no_targets:
         for planner in ["astar", "astar-unit", "pyastar2d", "mhastar-shared", "mhastar-independent", "cost_astar",
                         "mission-mha"]:
             row = {"kind": "memory", **peak_memory(f"office-{memory_size}", planner)}
             rows.append(row)
             emit(row)
     print_table(rows)
+    T.print_targets(rows)
     if sink:
         sink.close()
     return 0
