@@ -83,25 +83,63 @@ def _show(ax, grid: Grid, a: np.ndarray, reduce: str = "max", **kwargs):
     return ax.imshow(_coarse(a, reduce), extent=grid.extent, interpolation="nearest", **kwargs)
 
 
-def _base(ax, grid: Grid) -> None:
+def _rgba(a: np.ndarray, cmap, vmin: float, vmax: float, reduce: str = "max") -> np.ndarray:
+    """``a`` block-reduced (:func:`_coarse`) and coloured: float RGBA, NaN transparent."""
+    import matplotlib
+    from matplotlib.colors import Normalize
+
+    cmap = matplotlib.colormaps[cmap] if isinstance(cmap, str) else cmap
+    return cmap(Normalize(vmin, vmax, clip=True)(_coarse(a, reduce)))
+
+
+def _over(top: np.ndarray, bottom: np.ndarray, alpha: float = 1.0) -> np.ndarray:
+    """``top`` (RGBA, its alpha times ``alpha``) composited over ``bottom``, in place of a second image."""
+    ta = top[..., 3:] * alpha
+    ba = bottom[..., 3:]
+    out_a = ta + ba * (1.0 - ta)
+    rgb = top[..., :3] * ta + bottom[..., :3] * ba * (1.0 - ta)
+    out = np.empty_like(bottom)
+    np.divide(rgb, out_a, out=out[..., :3], where=out_a > 0)
+    out[..., :3][np.broadcast_to(out_a <= 0, rgb.shape)] = 0.0
+    out[..., 3:] = out_a
+    return out
+
+
+def _show_rgba(ax, grid: Grid, rgba: np.ndarray):
+    """One ``imshow`` of a pre-composed RGBA picture (8-bit: resampling a colour image is cheap)."""
+    return ax.imshow(np.round(rgba * 255).astype(np.uint8), extent=grid.extent, interpolation="nearest")
+
+
+def _base_rgba(grid: Grid) -> np.ndarray:
     """Floor (white), outside/unknown (dark grey)."""
-    _show(ax, grid, grid.walkable | (grid.labels >= 0), reduce="min", cmap=_listed(["#3a3a3a", "#ffffff"]),
-          vmin=0, vmax=1)
+    return _rgba(grid.walkable | (grid.labels >= 0), _listed(["#3a3a3a", "#ffffff"]), 0, 1, reduce="min")
+
+
+def _axes_labels(ax) -> None:
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal")
 
 
+def _base(ax, grid: Grid) -> None:
+    """Floor (white), outside/unknown (dark grey)."""
+    _show_rgba(ax, grid, _base_rgba(grid))
+    _axes_labels(ax)
+
+
 def draw_objects_by_danger(ax, grid: Grid, coefficients: Mapping[int, float]) -> None:
-    """Occupied cells coloured by their object's danger coefficient (yellow low .. red high)."""
-    _base(ax, grid)
+    """Occupied cells coloured by their object's danger coefficient (yellow low .. red high), over the floor.
+
+    Drawn as one pre-composed picture, not one image per layer.
+    """
     lut = np.full(len(grid.objects) + 1, np.nan)
     for obj_id, c in coefficients.items():
         if obj_id < len(grid.objects):
             lut[obj_id] = c
     occupied = (grid.labels >= 0) & ~grid.walkable
     values = np.where(occupied, lut[np.clip(grid.labels, 0, len(grid.objects))], np.nan)
-    _show(ax, grid, values, cmap=_danger_cmap(), vmin=0, vmax=1)
+    _show_rgba(ax, grid, _over(_rgba(values, _danger_cmap(), 0, 1), _base_rgba(grid)))
+    _axes_labels(ax)
 
 
 def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int = 10):
@@ -142,16 +180,33 @@ def draw_objects_by_class(ax, grid: Grid) -> None:
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
 
 
-def draw_field(ax, grid: Grid, field: np.ndarray, title: str | None = None, vmax: float | None = None):
-    """A potential field over the floor (turbo colour map, blue low .. red high)."""
+def draw_field(ax, grid: Grid, field: np.ndarray, title: str | None = None, vmax: float | None = None,
+               *, obstacles: bool = False):
+    """A potential field over the floor (turbo colour map, blue low .. red high).
+
+    With ``obstacles`` the occupied cells are darkened in the same picture (as
+    :func:`draw_obstacles` would in a second one). Returns a mappable for ``colorbar``.
+    """
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+
+    top = vmax if vmax is not None else float(np.nanmax(field)) or 1.0
     shown = np.where(grid.walkable | (grid.labels >= 0), field, np.nan)
-    im = _show(ax, grid, shown, cmap="turbo", vmin=0, vmax=vmax if vmax is not None else float(np.nanmax(field)) or 1.0)
+    rgba = _rgba(shown, "turbo", 0, top)
+    if obstacles:
+        rgba = _over(_obstacles_rgba(grid), rgba, alpha=0.55)
+    _show_rgba(ax, grid, rgba)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     if title:
         ax.set_title(title, fontsize=9)
-    return im
+    return ScalarMappable(norm=Normalize(0, top), cmap="turbo")
+
+
+def _obstacles_rgba(grid: Grid) -> np.ndarray:
+    occupied = (grid.labels >= 0) & ~grid.walkable
+    return _rgba(np.where(occupied, 1.0, np.nan), _listed(["#000000"]), 0, 1)
 
 
 def draw_path(ax, waypoints: np.ndarray, label: str, colour: str) -> None:
@@ -167,7 +222,7 @@ def _short(text: str, n: int = 34) -> str:
 def save(fig, path: str | Path) -> Path:
     """Save a figure atomically and close it."""
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=130, format="png")  # the layout is fitted when drawn (tight_layout): one render
+        fig.savefig(tmp, dpi=130, format="png")  # layouts are set when drawn: one render, no bbox pass
     return Path(path)
 
 
@@ -206,7 +261,15 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
     rows, cols = grid.shape
     width = min(18.0, 5.5 * ncols * max(1.0, cols / max(rows, 1)) + 3.0)
     fig = new_figure((width, 5.6))
-    axes = fig.subplots(1, ncols, squeeze=False)
+    # A fixed layout in inches (labels, the danger legend right of the first panel, the path
+    # legend below): tight_layout would render the whole figure once more just to measure it.
+    left, right, legend_in, label_in = 0.75, 0.2, 2.9, 0.7
+    gap = legend_in + label_in if ncols == 2 else 0.0
+    right_in = right + (legend_in if ncols == 1 else 0.0)
+    axis_in = max(1.0, (width - left - right_in - gap) / ncols)
+    axes = fig.subplots(1, ncols, squeeze=False, gridspec_kw={
+        "left": left / width, "right": 1 - right_in / width, "bottom": 0.15 if paths else 0.1,
+        "top": 0.9, "wspace": gap / axis_in})
     ax = axes[0][0]
     draw_objects_by_danger(ax, grid, coefficients)
     for k, (label, wp) in enumerate(paths):
@@ -216,8 +279,7 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
     if field is not None:
         fax = axes[0][1]
         im = draw_field(fax, grid, field, "repulsive potential" if goal_distance is None
-                        else "repulsive potential; lines: attraction's distance to goal (m)")
-        draw_obstacles(fax, grid)
+                        else "repulsive potential; lines: attraction's distance to goal (m)", obstacles=True)
         if goal_distance is not None:
             draw_goal_distance(fax, grid, goal_distance, reached)
         fig.colorbar(im, ax=fax, shrink=0.8)
@@ -225,7 +287,6 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
             fax.plot(wp[:, 0], wp[:, 1], "-", color=PATH_COLOURS[k % len(PATH_COLOURS)], lw=1.4)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout(rect=(0, 0.06 if paths else 0, 1, 1))
     if paths:
         fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=min(5, len(paths)), fontsize=9,
                    frameon=False)
@@ -242,8 +303,7 @@ def field_figure(grid: Grid, field: np.ndarray, title: str, vmax: float | None =
     rows, cols = grid.shape
     fig = new_figure((min(12.0, 5.0 * max(1.0, cols / max(rows, 1)) + 1.5), 5.0))
     ax = fig.subplots()
-    im = draw_field(ax, grid, field, title, vmax)
-    draw_obstacles(ax, grid)
+    im = draw_field(ax, grid, field, title, vmax, obstacles=True)
     fig.colorbar(im, ax=ax, shrink=0.8, label="potential")
     fig.tight_layout()
     return fig
