@@ -33,8 +33,8 @@ def grid_frame(bounds: tuple[float, float, float, float], resolution: float,
         raise ResourceLimitError(f"cannot lay a grid over bounds {bounds} at resolution {resolution}")
     ox = math.floor((x0 - margin) / resolution) * resolution
     oy = math.floor((y0 - margin) / resolution) * resolution
-    cols = max(1, int(math.ceil((x1 + margin - ox) / resolution - 1e-9)))
-    rows = max(1, int(math.ceil((y1 + margin - oy) / resolution - 1e-9)))
+    cols = max(1, math.ceil((x1 + margin - ox) / resolution - 1e-9))
+    rows = max(1, math.ceil((y1 + margin - oy) / resolution - 1e-9))
     if rows * cols > max_cells:
         raise ResourceLimitError(
             f"a {rows} x {cols} grid ({rows * cols / 1e6:.0f} M cells) at {resolution} m would need more memory than allowed",
@@ -47,10 +47,10 @@ def _window(geometry, origin, shape, resolution, pad):
     """Row/col slices of the grid covering the geometry's bounds (+pad metres), or None."""
     gx0, gy0, gx1, gy1 = shapely.bounds(geometry)
     rows, cols = shape
-    c0 = max(0, int(math.floor((gx0 - pad - origin[0]) / resolution)))
-    c1 = min(cols, int(math.ceil((gx1 + pad - origin[0]) / resolution)) + 1)
-    r0 = max(0, rows - int(math.ceil((gy1 + pad - origin[1]) / resolution)) - 1)
-    r1 = min(rows, rows - int(math.floor((gy0 - pad - origin[1]) / resolution)) + 1)
+    c0 = max(0, math.floor((gx0 - pad - origin[0]) / resolution))
+    c1 = min(cols, math.ceil((gx1 + pad - origin[0]) / resolution) + 1)
+    r0 = max(0, rows - math.ceil((gy1 + pad - origin[1]) / resolution) - 1)
+    r1 = min(rows, rows - math.floor((gy0 - pad - origin[1]) / resolution) + 1)
     if c0 >= c1 or r0 >= r1:
         return None
     return slice(r0, r1), slice(c0, c1)
@@ -210,3 +210,32 @@ def rasterize_objects(geometries, values, origin: tuple[float, float], shape: tu
         raise ValueError(f"{geoms.size} geometries but {len(values)} values")
     if geoms.size == 0:
         return labels
+    keep = ~(shapely.is_missing(geoms) | shapely.is_empty(geoms))
+    inner, outer = _buffers(geoms, resolution) if all_touched else (geoms, geoms)  # vectorised in GEOS
+    r0, r1, c0, c1 = _windows(shapely.bounds(geoms), origin, shape, resolution,
+                              0.5 * resolution if all_touched else 0.0)
+    cells = np.where(keep & (r1 > r0) & (c1 > c0), (r1 - r0) * (c1 - c0), 0)
+    # Objects are drawn in order (a later one wins a shared cell): runs of small windows in
+    # one vectorised batch, each large window alone with prepared geometry.
+    batch: list[int] = []
+    points = 0
+    for i in np.nonzero(cells)[0].tolist():
+        if cells[i] <= _SMALL_WINDOW:
+            batch.append(i)
+            points += int(cells[i])
+            if points < _BATCH_POINTS:
+                continue
+        if batch:
+            _draw_batch(np.array(batch), geoms, inner, outer, values, r0, c0, r1 - r0, c1 - c0, cells,
+                        origin, shape, resolution, all_touched, labels, covered)
+            batch, points = [], 0
+        if cells[i] > _SMALL_WINDOW:
+            rs, cs = slice(int(r0[i]), int(r1[i])), slice(int(c0[i]), int(c1[i]))
+            hit = _hit(geoms[i], inner[i], outer[i], rs, cs, origin, shape, resolution, all_touched)
+            labels[rs, cs][hit] = values[i]
+            if covered is not None:
+                covered[rs, cs] |= hit
+    if batch:
+        _draw_batch(np.array(batch), geoms, inner, outer, values, r0, c0, r1 - r0, c1 - c0, cells,
+                    origin, shape, resolution, all_touched, labels, covered)
+    return labels
