@@ -163,8 +163,10 @@ def test_windows_block_repel_are_assessed_and_drawn(built, tmp_path):
     assert {"Window low", "Window high", "Glazing"} <= families  # they are assessed
     from bimnav.report.figures import WINDOW_COLOUR, floorplan_figure
 
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     fig = floorplan_figure(grid)
-    fig.canvas.draw()
+    FigureCanvasAgg(fig).draw()
     rgb = np.asarray(fig.canvas.buffer_rgba())[..., :3]
     target = np.array([int(WINDOW_COLOUR[i:i + 2], 16) for i in (1, 3, 5)])
     assert (np.abs(rgb.astype(int) - target).sum(axis=-1) < 10).sum() > 50  # drawn in the window colour

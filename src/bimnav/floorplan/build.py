@@ -31,9 +31,9 @@ import numpy as np
 import shapely
 
 from ..errors import InputError, StoreyError
+from ..geometry.rasterize import MAX_CELLS, grid_frame, rasterize, rasterize_objects
 from ..grid import NO_OBJECT, Grid
 from ..scene import ROLE_POLICY, Scene, SceneObject, roles_where
-from ..geometry.rasterize import MAX_CELLS, grid_frame, rasterize
 from .storey import floor_height, select_storey
 
 #: Roles that block where their body is inside the band (from :data:`bimnav.scene.ROLE_POLICY`).
@@ -519,13 +519,12 @@ def layers_grid(layers: FloorLayers, scene: Scene) -> tuple[Grid, np.ndarray]:
     origin, shape, resolution = layers.origin, layers.shape, layers.resolution
     floor = rasterize(layers.area, origin, shape, resolution)
     labels = np.full(shape, NO_OBJECT, dtype=np.int32)
-    for o, geom in [*layers.open_doors, *layers.passages]:
-        labels[rasterize(geom, origin, shape, resolution) & floor] = o.id
+    passing = [*layers.open_doors, *layers.passages]
+    rasterize_objects([g for _, g in passing], [o.id for o, _ in passing], origin, shape, resolution, labels)
+    labels[~floor] = NO_OBJECT  # a passage labels only the floor it opens
     occupied = np.zeros(shape, dtype=bool)
-    for o, geom in layers.blocking:
-        cells = rasterize(geom, origin, shape, resolution, all_touched=True)
-        labels[cells] = o.id
-        occupied |= cells
+    rasterize_objects([g for _, g in layers.blocking], [o.id for o, _ in layers.blocking], origin, shape, resolution,
+                      labels, all_touched=True, covered=occupied)
     walkable = floor & ~occupied
     if not walkable.any():
         raise StoreyError("the floor plan has no walkable cell left after placing obstacles",

@@ -3,23 +3,58 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.colors import ListedColormap  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
+from .._files import atomic_path
+from ..grid import Grid
 
-from ..grid import Grid  # noqa: E402
-from .._files import atomic_path  # noqa: E402
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+# Matplotlib is imported when a figure is drawn, not when this module is (a plan without
+# figures never pays for it), and figures are plain ``Figure`` objects drawn on the Agg canvas
+# when saved: no pyplot, no global backend switch (``matplotlib.use``), nothing left open.
 
 PATH_COLOURS = ("#1f77b4", "#2ca02c", "#9467bd", "#d62728", "#ff7f0e", "#17becf")
-DANGER_CMAP = plt.get_cmap("YlOrRd")
-#: tab20 without its greens, which are kept for open (passable) doors
-CLASS_COLOURS = tuple(plt.get_cmap("tab20")(k) for k in range(20) if k not in (4, 5))
+
+
+@lru_cache(maxsize=1)
+def _danger_cmap():
+    import matplotlib
+
+    return matplotlib.colormaps["YlOrRd"]
+
+
+@lru_cache(maxsize=1)
+def _class_colours() -> tuple:
+    """tab20 without its greens, which are kept for open (passable) doors."""
+    import matplotlib
+
+    tab20 = matplotlib.colormaps["tab20"]
+    return tuple(tab20(k) for k in range(20) if k not in (4, 5))
+
+
+def _listed(colours):
+    from matplotlib.colors import ListedColormap
+
+    return ListedColormap(colours)
+
+
+def _patch(**kwargs):
+    from matplotlib.patches import Patch
+
+    return Patch(**kwargs)
+
+
+def new_figure(figsize: tuple[float, float]) -> Figure:
+    """A matplotlib ``Figure`` not registered with pyplot (saved through the Agg canvas)."""
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=figsize)
 
 
 #: larger grids are drawn block-reduced to at most this many cells a side (memory, speed)
@@ -48,10 +83,39 @@ def _show(ax, grid: Grid, a: np.ndarray, reduce: str = "max", **kwargs):
     return ax.imshow(_coarse(a, reduce), extent=grid.extent, interpolation="nearest", **kwargs)
 
 
-def _base(ax, grid: Grid) -> None:
+def _rgba(a: np.ndarray, cmap, vmin: float, vmax: float, reduce: str = "max") -> np.ndarray:
+    """``a`` block-reduced (:func:`_coarse`) and coloured: float RGBA, NaN transparent."""
+    import matplotlib
+    from matplotlib.colors import Normalize
+
+    cmap = matplotlib.colormaps[cmap] if isinstance(cmap, str) else cmap
+    return cmap(Normalize(vmin, vmax, clip=True)(_coarse(a, reduce)))
+
+
+def _over(top: np.ndarray, bottom: np.ndarray, alpha: float = 1.0) -> np.ndarray:
+    """``top`` (RGBA, its alpha times ``alpha``) composited over ``bottom``, in place of a second image."""
+    ta = top[..., 3:] * alpha
+    ba = bottom[..., 3:]
+    out_a = ta + ba * (1.0 - ta)
+    rgb = top[..., :3] * ta + bottom[..., :3] * ba * (1.0 - ta)
+    out = np.empty_like(bottom)
+    np.divide(rgb, out_a, out=out[..., :3], where=out_a > 0)
+    out[..., :3][np.broadcast_to(out_a <= 0, rgb.shape)] = 0.0
+    out[..., 3:] = out_a
+    return out
+
+
+def _show_rgba(ax, grid: Grid, rgba: np.ndarray):
+    """One ``imshow`` of a pre-composed RGBA picture (8-bit: resampling a colour image is cheap)."""
+    return ax.imshow(np.round(rgba * 255).astype(np.uint8), extent=grid.extent, interpolation="nearest")
+
+
+def _base_rgba(grid: Grid) -> np.ndarray:
     """Floor (white), outside/unknown (dark grey)."""
-    _show(ax, grid, grid.walkable | (grid.labels >= 0), reduce="min", cmap=ListedColormap(["#3a3a3a", "#ffffff"]),
-          vmin=0, vmax=1)
+    return _rgba(grid.walkable | (grid.labels >= 0), _listed(["#3a3a3a", "#ffffff"]), 0, 1, reduce="min")
+
+
+def _axes_labels(ax) -> None:
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_aspect("equal")
@@ -68,26 +132,48 @@ def _window_cells(grid: Grid) -> np.ndarray:
     return cells & ~grid.walkable
 
 
-def draw_windows(ax, grid: Grid) -> bool:
-    """Window and curtain-wall cells in :data:`WINDOW_COLOUR` (never white like floor); True if any."""
+def _windows_rgba(grid: Grid) -> np.ndarray | None:
+    """Window and curtain-wall cells in :data:`WINDOW_COLOUR` (never white like floor), None if none."""
     cells = _window_cells(grid)
-    if cells.any():
-        _show(ax, grid, np.where(cells, 1.0, np.nan), cmap=ListedColormap([WINDOW_COLOUR]), vmin=0, vmax=1)
-    return bool(cells.any())
+    if not cells.any():
+        return None
+    return _rgba(np.where(cells, 1.0, np.nan), _listed([WINDOW_COLOUR]), 0, 1)
+
+
+def draw_windows(ax, grid: Grid) -> bool:
+    """Window and curtain-wall cells in :data:`WINDOW_COLOUR`; True if any."""
+    rgba = _windows_rgba(grid)
+    if rgba is not None:
+        _show_rgba(ax, grid, rgba)
+    return rgba is not None
+
+
+def _base(ax, grid: Grid) -> None:
+    """Floor (white), outside/unknown (dark grey)."""
+    _show_rgba(ax, grid, _base_rgba(grid))
+    _axes_labels(ax)
 
 
 def draw_objects_by_danger(ax, grid: Grid, coefficients: Mapping[int, float]) -> None:
-    """Occupied cells coloured by their object's danger coefficient (yellow low .. red high)."""
-    _base(ax, grid)
+    """Occupied cells coloured by their object's danger coefficient (yellow low .. red high), over the floor.
+
+    Drawn as one pre-composed picture, not one image per layer.
+    """
     lut = np.full(len(grid.objects) + 1, np.nan)
     for obj_id, c in coefficients.items():
         if obj_id < len(grid.objects):
             lut[obj_id] = c
     occupied = (grid.labels >= 0) & ~grid.walkable
     values = np.where(occupied, lut[np.clip(grid.labels, 0, len(grid.objects))], np.nan)
-    _show(ax, grid, values, cmap=DANGER_CMAP, vmin=0, vmax=1)
-    if draw_windows(ax, grid):
-        ax.legend(handles=[Patch(color=WINDOW_COLOUR, label="window")], loc="lower left", fontsize=7, frameon=False)
+    rgba = _over(_rgba(values, _danger_cmap(), 0, 1), _base_rgba(grid))
+    windows = _windows_rgba(grid)
+    if windows is not None:
+        rgba = _over(windows, rgba)
+    _show_rgba(ax, grid, rgba)
+    _axes_labels(ax)
+    if windows is not None:
+        ax.legend(handles=[_patch(color=WINDOW_COLOUR, label="window")], loc="lower left", fontsize=7,
+                  frameon=False)
 
 
 def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int = 10):
@@ -100,7 +186,7 @@ def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int =
             fam = grid.objects[obj_id].family
             fams[fam] = max(c, fams.get(fam, 0.0))
     top = sorted(fams.items(), key=lambda kv: -kv[1])[:most]
-    handles = [Patch(color=DANGER_CMAP(c), label=f"{_short(f)} ({c:.2f})") for f, c in top]
+    handles = [_patch(color=_danger_cmap()(c), label=f"{_short(f)} ({c:.2f})") for f, c in top]
     if handles:
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
                   title="danger", title_fontsize=8, frameon=False)
@@ -118,33 +204,50 @@ def draw_objects_by_class(ax, grid: Grid) -> None:
     door = np.zeros(grid.shape, bool)
     for i in [*grid.metadata.get("open_door_ids", []), *grid.metadata.get("opening_ids", [])]:
         door |= grid.labels == i
-    _show(ax, grid, np.where(door, np.nan, values), cmap=ListedColormap(
-        [CLASS_COLOURS[k % len(CLASS_COLOURS)] for k in range(max(1, len(classes)))]), vmin=-0.5,
+    _show(ax, grid, np.where(door, np.nan, values), cmap=_listed(
+        [_class_colours()[k % len(_class_colours())] for k in range(max(1, len(classes)))]), vmin=-0.5,
         vmax=max(1, len(classes)) - 0.5)
     # classes drawn only as windows or passages get those legend entries, not their own
     overdrawn = set(grid.metadata.get("window_ids", [])) | set(grid.metadata.get("open_door_ids", [])) | set(
         grid.metadata.get("opening_ids", []))
     present = np.unique(grid.labels[grid.labels >= 0]).tolist()
     own = {names[i] for i in present if i not in overdrawn}
-    handles = [Patch(color=CLASS_COLOURS[index[c] % len(CLASS_COLOURS)], label=c) for c in classes if c in own]
+    handles = [_patch(color=_class_colours()[index[c] % len(_class_colours())], label=c) for c in classes if c in own]
     if door.any():
-        _show(ax, grid, np.where(door, 1.0, np.nan), cmap=ListedColormap(["#7fd37f"]), alpha=0.8)
-        handles.append(Patch(color="#7fd37f", label="open door / opening (passable)"))
+        _show(ax, grid, np.where(door, 1.0, np.nan), cmap=_listed(["#7fd37f"]), alpha=0.8)
+        handles.append(_patch(color="#7fd37f", label="open door / opening (passable)"))
     if draw_windows(ax, grid):
-        handles.append(Patch(color=WINDOW_COLOUR, label="window"))
+        handles.append(_patch(color=WINDOW_COLOUR, label="window"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
 
 
-def draw_field(ax, grid: Grid, field: np.ndarray, title: str | None = None, vmax: float | None = None):
-    """A potential field over the floor (turbo colour map, blue low .. red high)."""
+def draw_field(ax, grid: Grid, field: np.ndarray, title: str | None = None, vmax: float | None = None,
+               *, obstacles: bool = False):
+    """A potential field over the floor (turbo colour map, blue low .. red high).
+
+    With ``obstacles`` the occupied cells are darkened in the same picture (as
+    :func:`draw_obstacles` would in a second one). Returns a mappable for ``colorbar``.
+    """
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+
+    top = vmax if vmax is not None else float(np.nanmax(field)) or 1.0
     shown = np.where(grid.walkable | (grid.labels >= 0), field, np.nan)
-    im = _show(ax, grid, shown, cmap="turbo", vmin=0, vmax=vmax if vmax is not None else float(np.nanmax(field)) or 1.0)
+    rgba = _rgba(shown, "turbo", 0, top)
+    if obstacles:
+        rgba = _over(_obstacles_rgba(grid), rgba, alpha=0.55)
+    _show_rgba(ax, grid, rgba)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     if title:
         ax.set_title(title, fontsize=9)
-    return im
+    return ScalarMappable(norm=Normalize(0, top), cmap="turbo")
+
+
+def _obstacles_rgba(grid: Grid) -> np.ndarray:
+    occupied = (grid.labels >= 0) & ~grid.walkable
+    return _rgba(np.where(occupied, 1.0, np.nan), _listed(["#000000"]), 0, 1)
 
 
 def draw_path(ax, waypoints: np.ndarray, label: str, colour: str) -> None:
@@ -160,8 +263,7 @@ def _short(text: str, n: int = 34) -> str:
 def save(fig, path: str | Path) -> Path:
     """Save a figure atomically and close it."""
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=130, bbox_inches="tight", format="png")
-    plt.close(fig)
+        fig.savefig(tmp, dpi=130, format="png")  # layouts are set when drawn: one render, no bbox pass
     return Path(path)
 
 
@@ -189,7 +291,7 @@ def _nice_step(raw: float) -> float:
 
 def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficients: Mapping[int, float],
                 field: np.ndarray | None = None, title: str = "",
-                goal_distance: np.ndarray | None = None, reached: np.ndarray | None = None) -> plt.Figure:
+                goal_distance: np.ndarray | None = None, reached: np.ndarray | None = None) -> Figure:
     """The floor plan with objects coloured by danger, the potential field (if given) and paths.
 
     ``goal_distance`` (metres, e.g. :attr:`bimnav.fields.PotentialFields.goal_distance`) is drawn
@@ -199,7 +301,16 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
     ncols = 2 if field is not None else 1
     rows, cols = grid.shape
     width = min(18.0, 5.5 * ncols * max(1.0, cols / max(rows, 1)) + 3.0)
-    fig, axes = plt.subplots(1, ncols, figsize=(width, 5.6), squeeze=False)
+    fig = new_figure((width, 5.6))
+    # A fixed layout in inches (labels, the danger legend right of the first panel, the path
+    # legend below): tight_layout would render the whole figure once more just to measure it.
+    left, right, legend_in, label_in = 0.75, 0.2, 2.9, 0.7
+    gap = legend_in + label_in if ncols == 2 else 0.0
+    right_in = right + (legend_in if ncols == 1 else 0.0)
+    axis_in = max(1.0, (width - left - right_in - gap) / ncols)
+    axes = fig.subplots(1, ncols, squeeze=False, gridspec_kw={
+        "left": left / width, "right": 1 - right_in / width, "bottom": 0.15 if paths else 0.1,
+        "top": 0.9, "wspace": gap / axis_in})
     ax = axes[0][0]
     draw_objects_by_danger(ax, grid, coefficients)
     for k, (label, wp) in enumerate(paths):
@@ -209,8 +320,7 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
     if field is not None:
         fax = axes[0][1]
         im = draw_field(fax, grid, field, "repulsive potential" if goal_distance is None
-                        else "repulsive potential; lines: attraction's distance to goal (m)")
-        draw_obstacles(fax, grid)
+                        else "repulsive potential; lines: attraction's distance to goal (m)", obstacles=True)
         if goal_distance is not None:
             draw_goal_distance(fax, grid, goal_distance, reached)
         fig.colorbar(im, ax=fax, shrink=0.8)
@@ -218,7 +328,6 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
             fax.plot(wp[:, 0], wp[:, 1], "-", color=PATH_COLOURS[k % len(PATH_COLOURS)], lw=1.4)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout(rect=(0, 0.06 if paths else 0, 1, 1))
     if paths:
         fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=min(5, len(paths)), fontsize=9,
                    frameon=False)
@@ -228,32 +337,34 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
 def draw_obstacles(ax, grid: Grid) -> None:
     """Occupied cells in translucent black, over a field."""
     occupied = (grid.labels >= 0) & ~grid.walkable
-    _show(ax, grid, np.where(occupied, 1.0, np.nan), cmap=ListedColormap(["#000000"]), alpha=0.55)
+    _show(ax, grid, np.where(occupied, 1.0, np.nan), cmap=_listed(["#000000"]), alpha=0.55)
 
 
-def field_figure(grid: Grid, field: np.ndarray, title: str, vmax: float | None = None) -> plt.Figure:
+def field_figure(grid: Grid, field: np.ndarray, title: str, vmax: float | None = None) -> Figure:
     rows, cols = grid.shape
-    fig, ax = plt.subplots(figsize=(min(12.0, 5.0 * max(1.0, cols / max(rows, 1)) + 1.5), 5.0))
-    im = draw_field(ax, grid, field, title, vmax)
-    draw_obstacles(ax, grid)
+    fig = new_figure((min(12.0, 5.0 * max(1.0, cols / max(rows, 1)) + 1.5), 5.0))
+    ax = fig.subplots()
+    im = draw_field(ax, grid, field, title, vmax, obstacles=True)
     fig.colorbar(im, ax=ax, shrink=0.8, label="potential")
     fig.tight_layout()
     return fig
 
 
-def floorplan_figure(grid: Grid, title: str = "") -> plt.Figure:
+def floorplan_figure(grid: Grid, title: str = "") -> Figure:
     """The grid with objects coloured by IFC class and a legend (``floorplan.png``)."""
     rows, cols = grid.shape
-    fig, ax = plt.subplots(figsize=(min(14.0, 6.0 * max(1.0, cols / max(rows, 1)) + 3.0), 6.0))
+    fig = new_figure((min(14.0, 6.0 * max(1.0, cols / max(rows, 1)) + 3.0), 6.0))
+    ax = fig.subplots()
     draw_objects_by_class(ax, grid)
     ax.set_title(title, fontsize=9)
     fig.tight_layout()
     return fig
 
 
-def evaluation_figure(ev) -> plt.Figure:
+def evaluation_figure(ev) -> Figure:
     """Length ratio against ADO ratio per mission, one colour per safe planner."""
-    fig, ax = plt.subplots(figsize=(6.0, 4.5))
+    fig = new_figure((6.0, 4.5))
+    ax = fig.subplots()
     for k, (name, summary) in enumerate(ev.planners.items()):
         rows = [m["results"][name] for m in ev.missions]
         ax.scatter([r["length_ratio"] for r in rows], [r["ado_ratio"] for r in rows], s=18,
