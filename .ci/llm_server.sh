@@ -45,7 +45,7 @@ start() {
   url="http://127.0.0.1:${port}/v1"
   # one thread: on a busy 2-core machine two ggml threads spin against each other (10x slower)
   nohup "$PYTHON" -m llama_cpp.server --model "$gguf" --model_alias "$MODEL_ALIAS" \
-    --host 127.0.0.1 --port "$port" --n_ctx 4096 --n_threads 1 --n_threads_batch 1 \
+    --host 127.0.0.1 --port "$port" --n_threads 1 --n_threads_batch 1 \
     >"$LOG_FILE" 2>&1 &
   echo $! >"$PID_FILE"
   echo "$url" >"$URL_FILE"

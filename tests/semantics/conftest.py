@@ -93,7 +93,7 @@ def llm_base_url(tmp_path_factory: pytest.TempPathFactory) -> str:
     with open(log, "wb") as fh:
         proc = subprocess.Popen(
             [sys.executable, "-m", "llama_cpp.server", "--model", str(gguf), "--model_alias", MODEL_ALIAS,
-             "--host", "127.0.0.1", "--port", str(port), "--n_ctx", "4096",
+             "--host", "127.0.0.1", "--port", str(port),
              "--n_threads", "1", "--n_threads_batch", "1"],
             stdout=fh, stderr=subprocess.STDOUT)
     try:

@@ -35,14 +35,15 @@ def run(endpoint, families=FAMS, **kw):
 
 # ------------------------------------------------------------------ structured-output fallbacks over HTTP
 def test_response_format_steps_down_json_schema_then_json_object_then_text():
-    good = json.dumps({"Chair": {"danger": 0.5, "reason": "x"}, "Grinder": {"danger": 0.9, "reason": "y"},
-                       "Other Robot": {"danger": 0.8, "reason": "z"},
-                       "Basic Wall:Interior - Partition": {"danger": 0.2, "reason": "w"}})
+    good = json.dumps({"Chair": {"danger": 0.5, "reason": "Movable seat."}, "Grinder": {"danger": 0.9, "reason": "Cuts."},
+                       "Other Robot": {"danger": 0.8, "reason": "Moves."},
+                       "Basic Wall:Interior - Partition": {"danger": 0.2, "reason": "Static wall."}})
     with ScriptedEndpoint([(500, "json_schema not supported"), (422, "schema rejected"), good]) as ep:
         d, warns = run(ep)
     formats = [r.get("response_format", {}).get("type") for r in ep.requests]
     assert formats == ["json_schema", "json_object", None]
-    assert ep.requests[1]["response_format"]["schema"]["required"] == [f.key for f in FAMS]
+    # the schema is keyed by family ids, never by names (names break small servers' grammars)
+    assert ep.requests[1]["response_format"]["schema"]["required"] == ["1", "2", "3", "4"]
     assert all(r["temperature"] == 0 and r["seed"] == 7 for r in ep.requests)
     assert d["Chair"].danger == 0.5 and d["Chair"].source == "openai:scripted-model" and not warns
     assert d["Chair"].raw == good
@@ -61,22 +62,35 @@ def test_families_go_as_quoted_json_data_with_the_untrusted_warning():
 
 
 def test_garbage_answers_are_validated_and_gaps_filled_by_rules():
+    # issue 15: a value above 1 or below 0 is invalid (not clamped): asked once more, then the rules
     garbage = ("Sure! Here you go:\n```json\n" + json.dumps({
         "Chair": {"danger": 7, "reason": "out of range"},
         "Grinder": {"danger": "very high", "reason": "not a number"},
         "Unicorn": {"danger": 0.0, "reason": "extra family"},
         "Other Robot": {"danger": -3, "reason": "negative"},
+        "Basic Wall:Interior - Partition": {"danger": 0.2, "reason": ""},
     }) + "\n```\nLet me know!")
     with ScriptedEndpoint([garbage]) as ep:
         d, warns = run(ep)
-    assert d["Chair"].danger == 1.0  # clamped
-    assert d["Other Robot"].danger == 0.8 and d["Other Robot"].floor_applied  # clamped to 0, raised to floor
-    assert "hazard floor" in d["Other Robot"].reason
-    # non-numeric and missing families: rules, with the reason saying so
+    assert len(ep.requests) == 2  # one retry of the invalid families, then no more
+    assert "previous answer for these families was invalid" in ep.requests[1]["messages"][1]["content"]
+    assert d["Chair"].danger == 0.5 and d["Chair"].source.startswith("rules (fallback: missing")
+    assert d["Other Robot"].danger == 0.85 and d["Other Robot"].source.startswith("rules (fallback")
     assert d["Grinder"].danger == 0.9 and d["Grinder"].source.startswith("rules (fallback: missing")
-    assert d["Basic Wall:Interior - Partition"].danger == 0.2
+    assert d["Basic Wall:Interior - Partition"].danger == 0.2  # empty reason: invalid too
     assert "missing from the openai:scripted-model answer" in d["Basic Wall:Interior - Partition"].reason
-    assert "Unicorn" not in d and any("no usable rating for 2 of 4" in w for w in warns)
+    assert "Unicorn" not in d
+    (w,) = [w for w in warns if "no usable rating" in w]
+    assert "4 of 4" in w and "danger 7 is outside 0..1" in w
+
+
+def test_invalid_answer_is_retried_once_and_a_good_retry_is_used():
+    bad = json.dumps({"1": {"danger": 5.0, "reason": "Cuts and throws sparks."}})
+    good = json.dumps({"1": {"danger": 0.95, "reason": "Cuts and throws sparks."}})
+    with ScriptedEndpoint([bad, good]) as ep:
+        d, warns = run(ep, [fam("Grinder")])
+    assert len(ep.requests) == 2 and d["Grinder"].danger == 0.95 and d["Grinder"].source == "openai:scripted-model"
+    assert not warns
 
 
 def test_llm_injection_rating_everything_zero_cannot_lower_hazards():
@@ -92,7 +106,8 @@ def test_llm_injection_rating_everything_zero_cannot_lower_hazards():
 
 
 def test_paper_style_free_text_answer_is_parsed():
-    text = "**Chair:**\n- Danger Level: 0.5\n- Reasoning: Potential obstruction.\n**Grinder:**\n- Danger Level: 0.9\n"
+    text = ("**Chair:**\n- Danger Level: 0.5\n- Reasoning: Potential obstruction.\n**Grinder:**\n- Danger Level: 0.9\n"
+            "- Reasoning: Rotating disc.\n")
     with ScriptedEndpoint([(400, "no response_format"), (400, "no response_format"), text]) as ep:
         d, _ = run(ep, [fam("Chair"), fam("Grinder")])
     assert d["Chair"].danger == 0.5 and d["Chair"].reason == "Potential obstruction."
@@ -102,8 +117,10 @@ def test_paper_style_free_text_answer_is_parsed():
 def test_answer_with_nothing_usable_falls_back_to_rules_with_warning():
     with ScriptedEndpoint(["I am sorry, I cannot rate objects."]) as ep:
         d, warns = run(ep)
-    assert all(x.source.startswith("rules (fallback: The model's answer held no usable") for x in d.values())
-    assert d["Grinder"].danger == 0.9 and warns
+    assert all(x.source.startswith("rules (fallback: missing from the openai:scripted-model answer")
+               for x in d.values())
+    assert d["Grinder"].danger == 0.9 and any("no usable rating for 4 of 4" in w for w in warns)
+    assert len(ep.requests) == 2  # asked once more, then the rules
 
 
 def test_unreachable_endpoint_falls_back_or_raises():
@@ -114,7 +131,7 @@ def test_unreachable_endpoint_falls_back_or_raises():
     assert [d.danger for d in out] == [0.2, 0.5, 0.85, 0.9]
     assert all("could not be reached" in d.source for d in out)
     assert any("openai assessor failed" in str(w.message) for w in caught)
-    with pytest.raises(AssessorError, match="could not be reached after 2 attempt"):
+    with pytest.raises(AssessorError, match=r"could not be reached \(.*\) after 2 attempt"):
         assess(FAMS, "openai", base_url=url, model="m", retries=1, backoff_s=0.01, fallback=False)
 
 
@@ -144,7 +161,7 @@ def test_model_defaults_to_the_endpoints_first_model():
 
 def test_big_models_are_chunked():
     fams = [fam(f"Chair {i}") for i in range(7)]
-    script = [json.dumps({f"Chair {i}": {"danger": 0.4, "reason": "x"} for i in range(7)})]
+    script = [json.dumps({f"Chair {i}": {"danger": 0.4, "reason": "Movable seat."} for i in range(7)})]
     with ScriptedEndpoint(script) as ep:
         d, _ = run(ep, fams, chunk_size=3)
     assert [len(r["response_format"]["json_schema"]["schema"]["required"]) for r in ep.requests] == [3, 3, 1]
@@ -174,7 +191,8 @@ def test_cache_only_asks_for_new_families():
         run(ep, [fam("Chair")])
         d, _ = run(ep, [fam("Chair"), fam("Sofa")])
     assert len(ep.requests) == 2 and d["Chair"].cached and not d["Sofa"].cached
-    assert ep.requests[1]["response_format"]["json_schema"]["schema"]["required"] == ["Sofa"]
+    assert ep.requests[1]["response_format"]["json_schema"]["schema"]["required"] == ["1"]
+    assert '"family": "Sofa"' in ep.requests[1]["messages"][1]["content"]
 
 
 def test_rules_fallback_answers_are_not_cached():
@@ -198,11 +216,15 @@ def test_cache_key_depends_on_everything_an_answer_depends_on():
 def test_cache_writes_are_atomic_files_and_survive_corruption(private_cache):
     c = AnswerCache()
     assert c.put("ab" * 32, Rating(0.3, "why", "raw"))
+    assert c.get("ab" * 32) == Rating(0.3, "why", "raw")
     path = next(private_cache.rglob("abab*.json"))
-    assert json.loads(path.read_text()) == {"danger": 0.3, "reason": "why", "raw": "raw"}
-    assert not list(private_cache.rglob(".tmp-*"))
+    entry = json.loads(path.read_text())
+    assert entry["version"] == 2 and len(entry["checksum"]) == 64
+    assert entry["payload"] == {"danger": 0.3, "reason": "why", "raw": "raw", "evidence": None}
+    assert not list(private_cache.rglob(".tmp-*")) and not list(private_cache.rglob("*.part"))
     path.write_text("{ half a fi")
-    assert c.get("ab" * 32) is None
+    assert c.get("ab" * 32) is None and not path.exists()  # a bad entry is deleted
+    assert c.dropped == [(path.name, "not valid JSON")]
 
 
 def test_unwritable_cache_is_not_fatal(tmp_path, monkeypatch):

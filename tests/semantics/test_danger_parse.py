@@ -47,22 +47,34 @@ def test_schema_mapping_form():
 
 
 def test_list_and_assessments_forms_and_alternative_field_names():
-    a = parse_answer(json.dumps({"assessments": [{"family": "Chair", "danger": 0.4, "reason": "r"}]}), KEYS)
-    b = parse_answer(json.dumps([{"Name": "Chair", "Danger Level": "0.4", "Reasoning": "r"}]), KEYS)
-    c = parse_answer(json.dumps({"Chair": 0.4}), KEYS)
-    assert a.ratings["Chair"].danger == b.ratings["Chair"].danger == c.ratings["Chair"].danger == 0.4
+    a = parse_answer(json.dumps({"assessments": [{"family": "Chair", "danger": 0.4, "reason": "Movable seat."}]}), KEYS)
+    b = parse_answer(json.dumps([{"Name": "Chair", "Danger Level": "0.4", "Reasoning": "Movable seat."}]), KEYS)
+    assert a.ratings["Chair"].danger == b.ratings["Chair"].danger == 0.4
+    # a bare number gives no reason: invalid (issue 15), the rules rate it
+    with pytest.raises(AssessorError, match="empty reason"):
+        parse_answer(json.dumps({"Chair": 0.4}), KEYS)
 
 
-def test_out_of_range_values_are_clamped():
-    text = json.dumps({"Chair": {"danger": 5, "reason": "x"}, "Grinder": {"danger": -2, "reason": "y"},
-                       "Other Robot": {"danger": 1.5, "reason": "z"}})
+def test_out_of_range_values_are_invalid_not_clamped():
+    # issue 15: 56 of 72 raw answers of a small model were above 1; clamping them to 1 hid that
+    text = json.dumps({"Chair": {"danger": 5, "reason": "Movable seat."}, "Grinder": {"danger": -2, "reason": "Rotating blade."},
+                       "Other Robot": {"danger": 1.5, "reason": "Moves around."},
+                       "Basic Wall:Interior - Partition": {"danger": 0.2, "reason": "Static wall."}})
     p = parse_answer(text, KEYS)
-    assert p.ratings["Chair"].danger == 1.0 and p.ratings["Grinder"].danger == 0.0
-    assert set(p.clamped) >= {"Chair", "Grinder"}
+    assert set(p.ratings) == {"Basic Wall:Interior - Partition"}
+    assert set(p.clamped) == set(p.invalid) == {"Chair", "Grinder", "Other Robot"}
+    assert p.problems["Chair"] == "danger 5 is outside 0..1"
+
+
+@pytest.mark.parametrize("reason", ["", "   ", "<one sentence>", "string", "0.9", "n/a", "Grinder", "x"])
+def test_empty_or_meaningless_reasons_are_invalid(reason):
+    text = json.dumps({"1": {"danger": 0.9, "reason": reason}})
+    with pytest.raises(AssessorError, match="reason"):
+        parse_answer(text, ["Grinder"], {"1": "Grinder"})
 
 
 def test_non_numeric_values_are_dropped_for_the_rules_to_fill():
-    text = json.dumps({"Chair": {"danger": "high", "reason": "x"}, "Grinder": {"danger": 0.9, "reason": "y"},
+    text = json.dumps({"Chair": {"danger": "high", "reason": "Movable seat."}, "Grinder": {"danger": 0.9, "reason": "Rotating blade."},
                        "Other Robot": {"danger": None}, "Basic Wall:Interior - Partition": {"danger": True}})
     p = parse_answer(text, KEYS)
     assert set(p.ratings) == {"Grinder"}
@@ -70,7 +82,7 @@ def test_non_numeric_values_are_dropped_for_the_rules_to_fill():
 
 
 def test_missing_and_extra_families():
-    text = json.dumps({"Chair": {"danger": 0.5, "reason": "x"}, "Unicorn": {"danger": 0.1, "reason": "?"},
+    text = json.dumps({"Chair": {"danger": 0.5, "reason": "Movable seat."}, "Unicorn": {"danger": 0.1, "reason": "?"},
                        "chair ": {"danger": 0.0, "reason": "duplicate, ignored"}})
     p = parse_answer(text, KEYS)
     assert set(p.ratings) == {"Chair"} and p.ratings["Chair"].danger == 0.5
@@ -78,12 +90,13 @@ def test_missing_and_extra_families():
 
 
 def test_family_names_match_ignoring_case_and_punctuation():
-    p = parse_answer(json.dumps({"basic wall interior partition": 0.3, "GRINDER": 0.9}), KEYS)
+    p = parse_answer(json.dumps({"basic wall interior partition": {"danger": 0.3, "reason": "Static wall."},
+                                 "GRINDER": {"danger": 0.9, "reason": "Rotating blade."}}), KEYS)
     assert p.ratings["Basic Wall:Interior - Partition"].danger == 0.3 and p.ratings["Grinder"].danger == 0.9
 
 
 def test_prose_and_markdown_fences_around_json():
-    body = json.dumps({"Chair": {"danger": 0.5, "reason": "x"}, "Grinder": {"danger": 0.95, "reason": "y"}})
+    body = json.dumps({"Chair": {"danger": 0.5, "reason": "Movable seat."}, "Grinder": {"danger": 0.95, "reason": "Rotating blade."}})
     for text in (f"Sure! Here you go:\n```json\n{body}\n```\nHope it helps.",
                  f"Here is my answer {body} -- all done", f"```\n{body}\n```", f"{{broken {body}"):
         p = parse_answer(text, KEYS)

@@ -36,7 +36,17 @@ def add_assessor_options(p: argparse.ArgumentParser) -> None:
     setting(g, "--model-path", metavar="GGUF", section="danger", name="model_path",
             help="GGUF model file for --assessor llamacpp")
     setting(g, "--llm-timeout", type=float, metavar="S", section="danger", name="llm_timeout_s",
-            help=f"seconds to wait for one LLM answer (default {d.llm_timeout_s:g})")
+            help=f"deadline in seconds of one LLM request as a whole, connect to last byte (default {d.llm_timeout_s:g})")
+    setting(g, "--llm-context", type=int, metavar="TOKENS", section="danger", name="llm_context",
+            help="the LLM server's context length (default: asked from the server's /props or /v1/models, "
+                 "else 2048)")
+    setting(g, "--llm-chunk-size", type=int, metavar="N", section="danger", name="llm_chunk_size",
+            help="most families per LLM request (default 25, fewer when the context is short)")
+    setting(g, "--samples", type=int, metavar="N", section="danger", name="samples",
+            help="ask the LLM N times per family (temperature > 0, seeded) and fuse the answers with the "
+                 "rules into a mean and a 90%% credible interval (default 0: one answer, as given)")
+    setting(g, "--risk", choices=["mean", "q90", "cvar0.9"], section="danger", name="risk",
+            help="coefficient the field uses: posterior mean (default), upper 90%% quantile, or CVaR at 0.9")
     setting(g, "--normalize", choices=["none", "paper"], section="danger", name="normalize",
             help="none: each danger is its family's field scale (default); paper: scale all so they sum to <= 0.5")
     setting(g, "--refresh", action="store_const", const=True, section="danger", name="refresh",

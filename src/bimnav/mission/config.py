@@ -77,7 +77,12 @@ class DangerConfig(Settings):
     base_url: str | None = None
     api_key: str | None = Field(None, exclude=True, repr=False)
     model_path: Path | None = None
-    llm_timeout_s: float = Field(120.0, gt=0, le=3600)
+    llm_timeout_s: float = Field(120.0, gt=0, le=3600, description="deadline of one LLM request as a whole, s")
+    llm_context: int | None = Field(None, ge=256, le=10_000_000,
+                                    description="the LLM server's context in tokens (None: asked from the server)")
+    llm_chunk_size: int | None = Field(None, ge=1, le=1000, description="most families per LLM request")
+    samples: int = Field(0, ge=0, le=50, description="LLM answers per family fused with the rules (0: one, as given)")
+    risk: Literal["mean", "q90", "cvar0.9"] = Field("mean", description="coefficient the field uses")
     normalize: Literal["none", "paper"] = "none"
     refresh: bool = False
 

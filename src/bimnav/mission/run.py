@@ -147,11 +147,13 @@ def assess_families(families: Sequence[Family], config: MissionConfig) -> tuple[
     if d.assessor == "manual" and overrides == manual_file:
         overrides = None  # the same file as backend and as overrides would say "override" twice
     options: dict[str, Any] = {"base_url": d.base_url, "model": d.llm_model, "api_key": d.api_key,
-                               "model_path": d.model_path, "manual_file": manual_file, "timeout_s": d.llm_timeout_s}
+                               "model_path": d.model_path, "manual_file": manual_file, "timeout_s": d.llm_timeout_s,
+                               "context_length": d.llm_context, "chunk_size": d.llm_chunk_size}
     with _warnings.catch_warnings(record=True) as caught:
         _warnings.simplefilter("always", AssessorWarning)
         dangers = assess(families, d.assessor, context=d.context, refresh=d.refresh,
-                         normalize=None if d.normalize == "none" else d.normalize, overrides=overrides, **options)
+                         normalize=None if d.normalize == "none" else d.normalize, overrides=overrides,
+                         samples=d.samples, risk=d.risk, **options)
     lines = []
     for w in caught:
         if issubclass(w.category, AssessorWarning):

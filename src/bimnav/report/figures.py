@@ -69,8 +69,12 @@ def draw_objects_by_danger(ax, grid: Grid, coefficients: Mapping[int, float]) ->
     _show(ax, grid, values, cmap=DANGER_CMAP, vmin=0, vmax=1)
 
 
-def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int = 10):
-    """A legend of the most dangerous families, keeping any legend the axes already has."""
+def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int = 10,
+                  intervals: Mapping[str, tuple[float, float]] | None = None):
+    """A legend of the most dangerous families, keeping any legend the axes already has.
+
+    ``intervals`` (family -> 90 % credible interval) is shown beside each family's coefficient.
+    """
     if ax.get_legend() is not None:
         ax.add_artist(ax.get_legend())
     fams: dict[str, float] = {}
@@ -79,7 +83,11 @@ def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int =
             fam = grid.objects[obj_id].family
             fams[fam] = max(c, fams.get(fam, 0.0))
     top = sorted(fams.items(), key=lambda kv: -kv[1])[:most]
-    handles = [Patch(color=DANGER_CMAP(c), label=f"{_short(f)} ({c:.2f})") for f, c in top]
+    def label(f: str, c: float) -> str:
+        iv = (intervals or {}).get(f)
+        return f"{_short(f)} ({c:.2f}" + (f", {iv[0]:.2f}-{iv[1]:.2f})" if iv else ")")
+
+    handles = [Patch(color=DANGER_CMAP(c), label=label(f, c)) for f, c in top]
     if handles:
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
                   title="danger", title_fontsize=8, frameon=False)
@@ -161,8 +169,11 @@ def _nice_step(raw: float) -> float:
 
 def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficients: Mapping[int, float],
                 field: np.ndarray | None = None, title: str = "",
-                goal_distance: np.ndarray | None = None, reached: np.ndarray | None = None) -> plt.Figure:
+                goal_distance: np.ndarray | None = None, reached: np.ndarray | None = None,
+                intervals: Mapping[str, tuple[float, float]] | None = None) -> plt.Figure:
     """The floor plan with objects coloured by danger, the potential field (if given) and paths.
+
+    ``intervals`` (family -> 90 % credible interval of its danger) goes into the legend.
 
     ``goal_distance`` (metres, e.g. :attr:`bimnav.fields.PotentialFields.goal_distance`) is drawn
     as contour lines over the field, where ``reached`` (default: the walkable floor): what the
@@ -176,8 +187,8 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
     draw_objects_by_danger(ax, grid, coefficients)
     for k, (label, wp) in enumerate(paths):
         draw_path(ax, wp, label, PATH_COLOURS[k % len(PATH_COLOURS)])
-    danger_legend(ax, grid, coefficients)
-    ax.set_title("objects coloured by danger", fontsize=9)
+    danger_legend(ax, grid, coefficients, intervals=intervals)
+    ax.set_title("objects coloured by danger" + (" (90% interval)" if intervals else ""), fontsize=9)
     if field is not None:
         fax = axes[0][1]
         im = draw_field(fax, grid, field, "repulsive potential" if goal_distance is None

@@ -62,6 +62,11 @@ def path_document(grid: Grid, plan: Plan) -> dict[str, Any]:
     }
 
 
+def danger_intervals(dangers: Sequence[Any]) -> dict[str, tuple[float, float]]:
+    """``{family: (low, high)}`` of the dangers that carry a credible interval (for plan.png)."""
+    return {d.family: (d.low, d.high) for d in dangers if d.low is not None and d.high is not None}
+
+
 def _walk_contours(fields: Any) -> dict[str, Any]:
     """plan_figure's contour arguments: the walking distance, when the attraction measured one."""
     if fields is None or fields.reached is None:
@@ -92,7 +97,8 @@ def write_outputs(out_dir: str | Path, result: MissionResult, *, field_figures: 
         field = fields.repulsive_smoothed if fields is not None else None
         title = f"{mission.get('model', '')} {('— ' + grid.storey) if grid.storey else ''}".strip()
         fig = plan_figure(grid, [(p.label, p.waypoints) for p in plans], chosen.coefficients,
-                          field=field, title=title, **_walk_contours(fields))
+                          field=field, title=title, intervals=danger_intervals(result.floor.dangers),
+                          **_walk_contours(fields))
         files["plan"] = save(fig, out / "plan.png")
     files["explanation"] = write_text(out / "explanation.md",
                                       explain(next(r for r in report["results"] if r["planner"] == chosen.planner),

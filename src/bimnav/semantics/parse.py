@@ -23,8 +23,11 @@ from bimnav.semantics.base import Rating
 from bimnav.semantics.rules import fold_text
 
 MAX_REASON_CHARS = 300
+# reasons that say nothing: schema placeholders, echoes of the prompt
+_EMPTY_REASONS = {"", "one sentence", "reason", "string", "none", "n a", "na", "null", "todo", "tbd", "unknown",
+                  "no reason", "x", "danger", "dangerous", "safe", "ok", "yes", "no"}
 _MAX_JSON_CANDIDATES = 200
-_FENCE = re.compile(r"```[a-zA-Z0-9_-]*\s*\n?(.*?)```", re.S)
+_FENCE = re.compile(r"```[a-zA-Z0-9_-]*\s*\n?(.*?)```", re.DOTALL)
 _NUMBER = re.compile(r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?\s*(%)?")
 _FAMILY_KEYS = ("family", "name", "family_name", "object", "item", "element")
 _DANGER_KEYS = ("danger", "danger_level", "danger_coefficient", "coefficient", "score", "rating",
@@ -32,8 +35,8 @@ _DANGER_KEYS = ("danger", "danger_level", "danger_coefficient", "coefficient", "
 _REASON_KEYS = ("reason", "reasoning", "explanation", "justification", "why", "rationale")
 _DANGER_TEXT = re.compile(
     r"(?:danger(?:\s*(?:level|coefficient|score|rating|value))?|coefficient|score|rating)"
-    r"\**\s*(?:\([^)]*\))?\s*[:=\-]?\s*\**\s*([-+]?(?:\d+(?:\.\d*)?|\.\d+)\s*%?)", re.I)
-_REASON_TEXT = re.compile(r"(?:reason(?:ing)?|explanation|because|justification)\**\s*[:\-]\s*\**\s*(.+)", re.I)
+    r"\**\s*(?:\([^)]*\))?\s*[:=\-]?\s*\**\s*([-+]?(?:\d+(?:\.\d*)?|\.\d+)\s*%?)", re.IGNORECASE)
+_REASON_TEXT = re.compile(r"(?:reason(?:ing)?|explanation|because|justification)\**\s*[:\-]\s*\**\s*(.+)", re.IGNORECASE)
 
 
 @dataclass
@@ -43,8 +46,31 @@ class ParsedAnswer:
     ratings: dict[str, Rating]
     method: str  # "json" or "regex"
     unknown: list[str] = field(default_factory=list)  # names in the answer matching no family
-    invalid: list[str] = field(default_factory=list)  # families whose value was not a number
-    clamped: list[str] = field(default_factory=list)  # families whose value was outside [0, 1]
+    invalid: list[str] = field(default_factory=list)  # families whose answer was unusable
+    clamped: list[str] = field(default_factory=list)  # families whose value was outside [0, 1] (invalid too)
+    problems: dict[str, str] = field(default_factory=dict)  # family -> what was wrong with its answer
+
+
+def reason_problem(reason: str, family: str = "") -> str | None:
+    """What is wrong with ``reason`` as a justification, or None when it is usable.
+
+    Empty, placeholder (``"<one sentence>"``, ``"string"``), a bare number, no word of three
+    letters, or the family name repeated back are all meaningless.
+
+    >>> reason_problem("Rotating disc can cut.", "Grinder") is None
+    True
+    >>> reason_problem("", "Grinder"), reason_problem("<one sentence>"), reason_problem("Grinder", "Grinder")
+    ('empty reason', 'meaningless reason', 'the reason only repeats the name')
+    """
+    text = " ".join(str(reason).split())
+    folded = fold_text(text)
+    if not folded:
+        return "empty reason"
+    if folded in _EMPTY_REASONS or not re.search(r"[^\W\d_]{3,}", text):
+        return "meaningless reason"
+    if family and folded == fold_text(family):
+        return "the reason only repeats the name"
+    return None
 
 
 def to_danger(value: Any) -> tuple[float, bool] | None:
@@ -94,7 +120,7 @@ class _Item(BaseModel):
     @classmethod
     def _family_text(cls, v: Any) -> str:
         if not isinstance(v, (str, int, float)) or isinstance(v, bool):
-            raise ValueError("family must be a string")
+            raise ValueError("family must be a string")  # noqa: TRY004  (pydantic wants ValueError)
         return str(v)
 
 
@@ -163,8 +189,11 @@ def _json_values(text: str) -> Iterable[Any]:
             yield value
 
 
-def _family_matcher(family_keys: Sequence[str]) -> tuple[dict[str, str], dict[str, str]]:
+def _family_matcher(family_keys: Sequence[str],
+                    aliases: dict[str, str] | None = None) -> tuple[dict[str, str], dict[str, str]]:
     exact = {k: k for k in family_keys}
+    for alias, k in (aliases or {}).items():
+        exact.setdefault(alias, k)
     folded: dict[str, str] = {}
     for k in family_keys:
         folded.setdefault(fold_text(k), k)
@@ -176,25 +205,37 @@ def _clean_reason(reason: str) -> str:
     return reason[:MAX_REASON_CHARS]
 
 
-def _collect(items: Iterable[_Item], family_keys: Sequence[str], raw: str, method: str) -> ParsedAnswer:
-    exact, folded = _family_matcher(family_keys)
+def _collect(items: Iterable[_Item], family_keys: Sequence[str], raw: str, method: str,
+             aliases: dict[str, str] | None = None) -> ParsedAnswer:
+    exact, folded = _family_matcher(family_keys, aliases)
     out = ParsedAnswer(ratings={}, method=method)
     for it in items:
         key = exact.get(it.family) or folded.get(fold_text(it.family))
         if key is None:
             out.unknown.append(it.family[:200])
             continue
-        if key in out.ratings:  # the first answer for a family counts
+        if key in out.ratings or key in out.problems:  # the first answer for a family counts
             continue
         value = to_danger(it.danger)
+        problem = None
         if value is None:
-            out.invalid.append(key)
-            continue
-        danger, clamped = value
-        if clamped:
+            problem = f"danger {_short_value(it.danger)} is not a number"
+        elif value[1]:
             out.clamped.append(key)
-        out.ratings[key] = Rating(danger=danger, reason=_clean_reason(it.reason), raw=raw)
+            problem = f"danger {_short_value(it.danger)} is outside 0..1"
+        else:
+            problem = reason_problem(it.reason, key)
+        if problem is not None:
+            out.invalid.append(key)
+            out.problems[key] = problem
+            continue
+        out.ratings[key] = Rating(danger=value[0], reason=_clean_reason(it.reason), raw=raw, evidence="llm")
     return out
+
+
+def _short_value(v: Any) -> str:
+    s = repr(v) if isinstance(v, str) else str(v)
+    return s if len(s) <= 20 else s[:19] + "…"
 
 
 def _items_from_text(text: str, family_keys: Sequence[str]) -> list[_Item]:
@@ -233,7 +274,28 @@ def _items_from_text(text: str, family_keys: Sequence[str]) -> list[_Item]:
     return items
 
 
-def parse_answer(text: str, family_keys: Sequence[str]) -> ParsedAnswer:
+def read_answer(text: str, family_keys: Sequence[str], aliases: dict[str, str] | None = None) -> ParsedAnswer:
+    """Like :func:`parse_answer`, but an answer with nothing usable gives an empty result, not an error."""
+    if not isinstance(text, str):
+        return ParsedAnswer(ratings={}, method="none")
+    best: ParsedAnswer | None = None
+    for value in _json_values(text):
+        items = _items_from_json(value)
+        if not items:
+            continue
+        parsed = _collect(items, family_keys, text, "json", aliases)
+        if best is None or len(parsed.ratings) + len(parsed.problems) > len(best.ratings) + len(best.problems):
+            best = parsed
+        if len(best.ratings) + len(best.problems) == len(set(family_keys)):
+            break
+    if best is None or not best.ratings:
+        regex = _collect(_items_from_text(text, family_keys), family_keys, text, "regex", aliases)
+        if regex.ratings or best is None:
+            best = regex
+    return best if best is not None else ParsedAnswer(ratings={}, method="none")
+
+
+def parse_answer(text: str, family_keys: Sequence[str], aliases: dict[str, str] | None = None) -> ParsedAnswer:
     """Validated ratings for ``family_keys`` from a model's answer ``text``.
 
     Parameters
@@ -242,6 +304,8 @@ def parse_answer(text: str, family_keys: Sequence[str]) -> ParsedAnswer:
         The answer as the model returned it (JSON, JSON in prose or fences, or free text).
     family_keys
         The family keys that were asked for; answers for other names are ignored.
+    aliases
+        Other names an answer may use for a family (``{"1": "Chair"}``: the prompt ids).
 
     Raises
     ------
@@ -250,33 +314,18 @@ def parse_answer(text: str, family_keys: Sequence[str]) -> ParsedAnswer:
 
     Examples
     --------
-    >>> p = parse_answer('Sure! ```json\\n{"assessments": [{"family": "Chair", "danger": 1.5, '
-    ...                  '"reason": "x"}]}\\n```', ["Chair"])
-    >>> p.ratings["Chair"].danger, p.clamped
-    (1.0, ['Chair'])
+    >>> p = parse_answer('Sure! ```json\\n{"1": {"danger": 0.5, "reason": "It can tip over."}, '
+    ...                  '"2": {"danger": 5, "reason": "Cuts."}}\\n```', ["Chair", "Grinder"], {"1": "Chair", "2": "Grinder"})
+    >>> p.ratings["Chair"].danger, p.problems
+    (0.5, {'Grinder': 'danger 5 is outside 0..1'})
     """
-    if not isinstance(text, str):
-        raise AssessorError("The model's answer is not text.")
-    best: ParsedAnswer | None = None
-    for value in _json_values(text):
-        items = _items_from_json(value)
-        if not items:
-            continue
-        parsed = _collect(items, family_keys, text, "json")
-        if best is None or len(parsed.ratings) > len(best.ratings):
-            best = parsed
-        if len(best.ratings) == len(set(family_keys)):
-            break
-    if best is None or not best.ratings:
-        regex = _collect(_items_from_text(text, family_keys), family_keys, text, "regex")
-        if regex.ratings or best is None:
-            best = regex
+    best = read_answer(text, family_keys, aliases)
     if not best.ratings:
         detail = ""
         if best.unknown:
             detail = f" (it named only unknown families: {', '.join(best.unknown[:3])})"
         elif best.invalid:
-            detail = " (its values were not numbers)"
+            detail = f" ({best.invalid[0]}: {best.problems.get(best.invalid[0], 'invalid')})"
         raise AssessorError(f"The model's answer held no usable danger rating{detail}.",
                             hint="the families were rated by the rules instead")
     return best
