@@ -92,3 +92,76 @@ def closed_port_url() -> str:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     return f"http://127.0.0.1:{port}/v1"
+
+
+class RawEndpoint:
+    """A real loopback HTTP server whose every answer is written by ``respond(handler, method, path, body)``.
+
+    For servers that misbehave below the API: trickling bytes, bodies that are not JSON, wrong
+    shapes. ``calls`` keeps ``(method, path)`` of every request; ``stop`` is set on exit so a
+    handler that trickles forever can end.
+    """
+
+    def __init__(self, respond):
+        import threading
+        from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+
+        self.calls: list[tuple[str, str]] = []
+        self.stop = threading.Event()
+        outer = self
+
+        class Handler(BaseHTTPRequestHandler):
+            protocol_version = "HTTP/1.1"
+
+            def log_message(self, *args):
+                pass
+
+            def _handle(self, method):
+                n = int(self.headers.get("Content-Length", 0) or 0)
+                body = self.rfile.read(n) if n else b""
+                outer.calls.append((method, self.path))
+                try:
+                    respond(self, method, self.path, body)
+                except (BrokenPipeError, ConnectionResetError):
+                    pass
+
+            def do_GET(self):
+                self._handle("GET")
+
+            def do_POST(self):
+                self._handle("POST")
+
+        self.server = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.server.daemon_threads = True
+        self.base_url = f"http://127.0.0.1:{self.server.server_address[1]}/v1"
+        self.thread = threading.Thread(target=self.server.serve_forever, daemon=True)
+
+    def posts(self) -> int:
+        return sum(1 for m, _ in self.calls if m == "POST")
+
+    def __enter__(self):
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.stop.set()
+        self.server.shutdown()
+        self.server.server_close()
+
+
+def send_json(handler, status, payload, raw: bytes | None = None) -> None:
+    """Answer ``payload`` as JSON (or ``raw`` bytes as they are) with a Content-Length."""
+    import json
+
+    body = raw if raw is not None else json.dumps(payload).encode()
+    handler.send_response(status)
+    handler.send_header("Content-Type", "application/json")
+    handler.send_header("Content-Length", str(len(body)))
+    handler.end_headers()
+    handler.wfile.write(body)
+
+
+def completion(content) -> dict:
+    """A chat completion body whose answer text is ``content``."""
+    return {"id": "x", "object": "chat.completion", "created": 0, "model": "m",
+            "choices": [{"index": 0, "finish_reason": "stop", "message": {"role": "assistant", "content": content}}]}

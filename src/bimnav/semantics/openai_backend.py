@@ -342,6 +342,7 @@ class OpenAIAssessor(ChunkedRater):
                 self._context = OPENAI_CONTEXT
             else:
                 props = models = None
+                self._url("/models")  # a malformed URL is an AssessorError here, not in a probe
                 root = re.sub(r"/v1/?$", "", self.endpoint)
                 try:
                     props = self._probe(root + "/props")
@@ -408,7 +409,10 @@ class OpenAIAssessor(ChunkedRater):
             raise exc
         if isinstance(exc, httpx.ConnectError):
             raise _Unreachable(one_line(exc, 120))
-        if isinstance(exc, (httpx.HTTPError, OSError, ValueError)):
+        if isinstance(exc, httpx.InvalidURL):
+            raise AssessorError(f"The LLM endpoint URL {self.where!r} is malformed: {one_line(exc, 80)}.",
+                                hint="check --base-url (e.g. http://127.0.0.1:8080/v1)") from None
+        if isinstance(exc, Exception):
             raise AssessorError(f"The LLM endpoint {self.where} broke off the answer: "
                                 f"{type(exc).__name__}: {one_line(exc, 120)}.",
                                 hint="see the server's log; it may have crashed") from None

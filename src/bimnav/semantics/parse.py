@@ -51,11 +51,12 @@ class ParsedAnswer:
     problems: dict[str, str] = field(default_factory=dict)  # family -> what was wrong with its answer
 
 
-def reason_problem(reason: str, family: str = "") -> str | None:
+def reason_problem(reason: str, family: str = "", names: Sequence[str] = ()) -> str | None:
     """What is wrong with ``reason`` as a justification, or None when it is usable.
 
     Empty, placeholder (``"<one sentence>"``, ``"string"``), a bare number, no word of three
-    letters, or the family name repeated back are all meaningless.
+    letters, the family name repeated back, or only the name of one of the other families asked
+    about (``names``; what small models answer) are all meaningless.
 
     >>> reason_problem("Rotating disc can cut.", "Grinder") is None
     True
@@ -70,6 +71,9 @@ def reason_problem(reason: str, family: str = "") -> str | None:
         return "meaningless reason"
     if family and folded == fold_text(family):
         return "the reason only repeats the name"
+    stem = folded[:-1] if folded.endswith("s") else folded
+    if any(stem in (n, n[:-1] if n.endswith("s") else n) for n in (fold_text(x) for x in names)):
+        return "the reason only names a family"
     return None
 
 
@@ -224,7 +228,7 @@ def _collect(items: Iterable[_Item], family_keys: Sequence[str], raw: str, metho
             out.clamped.append(key)
             problem = f"danger {_short_value(it.danger)} is outside 0..1"
         else:
-            problem = reason_problem(it.reason, key)
+            problem = reason_problem(it.reason, key, family_keys)
         if problem is not None:
             out.invalid.append(key)
             out.problems[key] = problem
