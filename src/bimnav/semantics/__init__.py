@@ -4,7 +4,7 @@
 >>> from bimnav.semantics import assess, danger_table
 >>> print(danger_table(assess([Family("Grinder", None, 1, [], [], {}, [], [])])))
 Object evaluation and danger coefficients
-  Grinder (x1)  0.90  Power tool with cutting or rotating parts that can cause serious injury and damage (rule 'power_tool', matched 'grinder').  [rules]
+  Grinder (x1)  0.90 [0.78-0.98]  Power tool with cutting or rotating parts that can cause serious injury and damage (rule 'power_tool', matched 'grinder').  [rules]
 
 Backends: ``rules`` (offline default), ``openai`` (any OpenAI-compatible endpoint), ``llamacpp``
 (a local GGUF file) and ``manual`` (a YAML/JSON file). See docs/danger.md.
