@@ -8,10 +8,9 @@ import json
 import warnings
 
 import pytest
+from danger_helpers import ScriptedEndpoint, fam
 
 from bimnav.semantics import AssessorWarning, assess
-
-from danger_helpers import ScriptedEndpoint, fam
 
 FAMS = [fam("Chair"), fam("Grinder")]
 ANSWER = json.dumps({"1": {"danger": 0.55, "reason": "It can be moved into the way."},
@@ -71,7 +70,7 @@ def _binary(p):
                          ids=["truncated", "bit-flip", "5.0", "-1", "nan", "empty-reason", "old-format", "binary"])
 def test_bad_entry_is_warned_once_deleted_and_rebuilt(private_cache, corrupt):
     with ScriptedEndpoint([ANSWER]) as ep:
-        first, warns = run(ep)
+        _, warns = run(ep)
         assert len(ep.requests) == 1 and not warns
         paths = entries(private_cache)
         assert len(paths) == 2

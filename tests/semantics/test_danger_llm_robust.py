@@ -12,12 +12,11 @@ import time
 import warnings
 
 import pytest
+from danger_helpers import RawEndpoint, ScriptedEndpoint, completion, fam, send_json
 
 from bimnav.errors import AssessorError
 from bimnav.semantics import AssessorWarning, assess
 from bimnav.semantics.openai_backend import DEFAULT_CONTEXT, OpenAIAssessor
-
-from danger_helpers import RawEndpoint, ScriptedEndpoint, completion, fam, send_json
 
 FAMS = [fam("Chair", "IfcFurniture"), fam("Grinder"), fam("Basic Wall", "IfcWall")]
 
@@ -130,12 +129,12 @@ def test_cli_malformed_url_and_nan_timeout_give_one_line(tmp_path):
 
     model = str(example_path("corridor.json"))
     env_run = [sys.executable, "-m", "bimnav.cli", "assess", model, "--assessor", "openai"]
-    r = subprocess.run(env_run + ["--base-url", "http://[::1", "--model", "m"], capture_output=True, text=True,
+    r = subprocess.run(env_run + ["--base-url", "http://[::1", "--model", "m"], capture_output=True, text=True, check=False,
                        timeout=120)
     assert r.returncode == 0 and "Traceback" not in r.stderr
-    assert [ln for ln in r.stderr.splitlines() if ln.startswith("bimnav: warning:")][0].count("malformed") == 1
+    assert next(ln for ln in r.stderr.splitlines() if ln.startswith("bimnav: warning:")).count("malformed") == 1
     r = subprocess.run(env_run + ["--base-url", "http://127.0.0.1:9/v1", "--llm-timeout", "nan"],
-                       capture_output=True, text=True, timeout=120)
+                       capture_output=True, text=True, check=False, timeout=120)
     assert r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
     assert "timeout" in r.stderr.lower()
 
@@ -143,9 +142,8 @@ def test_cli_malformed_url_and_nan_timeout_give_one_line(tmp_path):
 # ------------------------------------------------------------------ server error text
 def test_server_error_text_is_quoted_in_one_line():
     msg = "llama_decode failed:\nKV cache is full\n(slot 0)"
-    with ScriptedEndpoint([(500, msg)]) as ep:
-        with pytest.raises(AssessorError) as info:
-            assess(FAMS, "openai", base_url=ep.base_url, model="m", retries=0, fallback=False)
+    with ScriptedEndpoint([(500, msg)]) as ep, pytest.raises(AssessorError) as info:
+        assess(FAMS, "openai", base_url=ep.base_url, model="m", retries=0, fallback=False)
     text = info.value.message
     assert "HTTP 500: llama_decode failed: KV cache is full (slot 0)" in text and "\n" not in text
     assert "see the server log" not in str(info.value)

@@ -155,7 +155,7 @@ def test_samples_give_intervals_in_report_and_plan_png(llm_base_url, llm_model, 
     r = subprocess.run([sys.executable, "-m", "bimnav.cli", "plan", str(example_path("corridor.json")),
                         "--start", "0.5,1.0", "--goal", "8.5,8.0", "--assessor", "openai", "--base-url", llm_base_url,
                         "--model", llm_model, "--samples", "5", "--llm-timeout", str(TIMEOUT_S), "--out", str(out),
-                        "-q"], capture_output=True, text=True, timeout=1800)
+                        "-q"], capture_output=True, text=True, check=False, timeout=1800)
     assert r.returncode == 0, r.stderr[-2000:]
     assert "Traceback" not in r.stderr
     report = json.loads((out / "report.json").read_text())

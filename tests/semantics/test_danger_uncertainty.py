@@ -11,13 +11,12 @@ import warnings
 
 import numpy as np
 import pytest
+from danger_helpers import RawEndpoint, completion, fam, send_json
 from scipy import integrate, stats
 
 from bimnav.errors import InputError
 from bimnav.semantics import AssessorWarning, assess, danger_table
 from bimnav.semantics.uncertainty import agreement, beta_from_interval, fuse, risk_value
-
-from danger_helpers import RawEndpoint, completion, fam, send_json
 
 
 # ------------------------------------------------------------------ the maths
@@ -139,12 +138,12 @@ def test_cli_assess_risk_and_samples_options():
     from bimnav.examples import example_path
 
     base = [sys.executable, "-m", "bimnav.cli", "assess", str(example_path("corridor.json")), "--json"]
-    r = subprocess.run(base + ["--risk", "cvar0.9"], capture_output=True, text=True, timeout=120)
+    r = subprocess.run(base + ["--risk", "cvar0.9"], capture_output=True, text=True, check=False, timeout=120)
     assert r.returncode == 0, r.stderr
     rows = {x["family"]: x for x in json.loads(r.stdout)}
     assert rows["Grinder"]["danger"] > 0.9 and rows["Grinder"]["low"] < 0.9 <= rows["Grinder"]["high"]
     for bad in (["--samples", "-1"], ["--risk", "max"], ["--llm-context", "10"], ["--llm-chunk-size", "0"]):
-        r = subprocess.run(base + bad, capture_output=True, text=True, timeout=120)
+        r = subprocess.run(base + bad, capture_output=True, text=True, check=False, timeout=120)
         assert r.returncode == 2 and "Traceback" not in r.stderr, bad
 
 

@@ -21,7 +21,13 @@ from typing import Any
 
 from bimnav.errors import AssessorError, InputError
 from bimnav.scene import Family
-from bimnav.semantics.base import AssessorWarning, Danger, Rating, assessor_names, create_assessor
+from bimnav.semantics.base import (
+    AssessorWarning,
+    Danger,
+    Rating,
+    assessor_names,
+    create_assessor,
+)
 from bimnav.semantics.cache import AnswerCache, cache_key
 from bimnav.semantics.manual import load_manual, match_manual
 from bimnav.semantics.normalize import NORMALIZE_MODES, normalize_scales
@@ -78,6 +84,9 @@ def _backend_ratings(backend: Any, families: Sequence[Family], context: str | No
     sampled: dict[str, list[float]] = {}
     if not families:
         return out, sampled
+    if samples > 0 and not getattr(backend, "samples_supported", False):
+        warnings.warn(f"--samples {samples} is ignored: the {backend.name} assessor gives one answer (the interval "
+                      "comes from the rules)", AssessorWarning, stacklevel=3)
     if backend.name == "rules":
         return {f.key: (rate_by_rules(f), "rules", None, False) for f in families}, sampled
     draws: list[int | None] = list(range(samples)) if samples > 0 and getattr(backend, "samples_supported", False) \
