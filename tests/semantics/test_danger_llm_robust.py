@@ -40,13 +40,13 @@ def n_asked(body: bytes) -> int:
 
 
 # ------------------------------------------------------------------ one deadline per request
-@pytest.mark.parametrize("where", ["body", "headers"])
+@pytest.mark.parametrize("where", ["body", "headers", "everything"])
 def test_trickling_server_cannot_hold_the_deadline_and_is_not_asked_twice(where):
     def trickle(h, method, path, body):
-        if method == "GET":
+        if method == "GET" and where != "everything":
             send_json(h, 200, {"data": [{"id": "m"}]})
             return
-        if where == "body":
+        if where in ("body", "everything"):
             h.send_response(200)
             h.send_header("Content-Type", "application/json")
             h.send_header("Content-Length", "100000")
@@ -68,7 +68,8 @@ def test_trickling_server_cannot_hold_the_deadline_and_is_not_asked_twice(where)
         d, warns = run(ep.base_url, timeout_s=3, retries=2, backoff_s=0.01)
         elapsed = time.monotonic() - t0
     assert elapsed < 6.0, elapsed  # 3 s deadline (+ the /props probe's own short deadline, refused here)
-    assert ep.posts() == 1  # a timed-out request is never sent again, nor are other chunks
+    # a timed-out request is never sent again, nor are other chunks (nor any, when /props trickled)
+    assert ep.posts() == (0 if where == "everything" else 1)
     assert all(x.source.startswith("rules (fallback: The LLM endpoint") and "timed out (3 s" in x.source
                for x in d.values())
     assert len([w for w in warns if "timed out" in w]) == 1

@@ -349,7 +349,10 @@ class OpenAIAssessor(ChunkedRater):
                     if context_from_metadata(props) is None:
                         models = self._probe(self._url("/models"))
                 except _TimedOut:
-                    pass
+                    # a server that cannot answer /props in time will not answer a chat request either
+                    self._dead = (f"The LLM endpoint {self.where} timed out "
+                                  f"({min(self.timeout_s, PROBE_TIMEOUT_S):g} s for its /props or /models)")
+                    raise AssessorError(self._dead + ".", hint="raise --llm-timeout or check the server") from None
                 self._context = context_from_metadata(props, models) or DEFAULT_CONTEXT
                 log.info("LLM endpoint %s: context %d tokens", self.where, self._context)
         return self._context
