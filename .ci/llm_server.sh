@@ -43,7 +43,8 @@ start() {
   gguf="$(find_gguf)"
   port="$("$PYTHON" -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
   url="http://127.0.0.1:${port}/v1"
-  # one thread: on a busy 2-core machine two ggml threads spin against each other (10x slower)
+  # one thread: on a busy 2-core machine two ggml threads spin against each other (10x slower).
+  # No --n_ctx: the server's default context (2048), as users run it; bimnav must size its requests.
   nohup "$PYTHON" -m llama_cpp.server --model "$gguf" --model_alias "$MODEL_ALIAS" \
     --host 127.0.0.1 --port "$port" --n_threads 1 --n_threads_batch 1 \
     >"$LOG_FILE" 2>&1 &
