@@ -179,6 +179,7 @@ def _with_uncertainty(d: Danger, f: Family, rating: Rating, values: list[float] 
         post = fuse(prior.danger, prior.low, prior.high, prior.evidence, values)
         low, high = post.interval
         d.evidence, d.samples, d.agreement = "fused", post.samples, post.agreement
+        d.reason, d.floor_applied = rating.reason or "No reason given.", False  # the floor is judged on the fused value
         value = risk_value(post, risk)
     elif d.source.startswith("rules"):
         evidence = rating.evidence or _rules_evidence(f)
@@ -193,7 +194,8 @@ def _with_uncertainty(d: Danger, f: Family, rating: Rating, values: list[float] 
         return
     value = min(1.0, max(0.0, float(value)))
     if floor is not None and value < floor:
-        d.reason = (f"{d.reason.rstrip('.')} (raised from {value:.2f} to the hazard floor {floor:g}).")
+        if not d.floor_applied:
+            d.reason = f"{d.reason.rstrip('.')} (raised from {value:.2f} to the hazard floor {floor:g})."
         value, d.floor_applied = floor, True
     if risk != "mean" and abs(value - d.danger) > 5e-4:
         d.reason = f"{d.reason.rstrip('.')} (risk {risk}: {value:.2f})."
