@@ -71,8 +71,8 @@ def reason_problem(reason: str, family: str = "", names: Sequence[str] = ()) -> 
         return "meaningless reason"
     if family and folded == fold_text(family):
         return "the reason only repeats the name"
-    stem = folded[:-1] if folded.endswith("s") else folded
-    if any(stem in (n, n[:-1] if n.endswith("s") else n) for n in (fold_text(x) for x in names)):
+    stem = folded.removesuffix("s")
+    if any(stem in (n, n.removesuffix("s")) for n in (fold_text(x) for x in names)):
         return "the reason only names a family"
     return None
 
