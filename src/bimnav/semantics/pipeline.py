@@ -346,6 +346,7 @@ def danger_table(dangers: Sequence[Danger | Mapping[str, Any]]) -> str:
             notes.append("floor")
         if r.get("samples"):
             agree = r.get("agreement")
-            notes.append(f"{r['samples']} samples" + (f", agreement {float(agree):.2f}" if agree is not None else ""))
+            notes.append(f"{r['samples']} sample{'s' if r['samples'] != 1 else ''}"
+                         + (f", agreement {float(agree):.2f}" if agree is not None else ""))
         lines.append(f"  {label.ljust(width)}  {value}  {_printable(r.get('reason', ''), 200)}  [{', '.join(notes)}]")
     return "\n".join(lines)
