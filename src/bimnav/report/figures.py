@@ -176,8 +176,12 @@ def draw_objects_by_danger(ax, grid: Grid, coefficients: Mapping[int, float]) ->
                   frameon=False)
 
 
-def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int = 10):
-    """A legend of the most dangerous families, keeping any legend the axes already has."""
+def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int = 10,
+                  intervals: Mapping[str, tuple[float, float]] | None = None):
+    """A legend of the most dangerous families, keeping any legend the axes already has.
+
+    ``intervals`` (family -> 90 % credible interval) is shown beside each family's coefficient.
+    """
     if ax.get_legend() is not None:
         ax.add_artist(ax.get_legend())
     fams: dict[str, float] = {}
@@ -186,7 +190,11 @@ def danger_legend(ax, grid: Grid, coefficients: Mapping[int, float], most: int =
             fam = grid.objects[obj_id].family
             fams[fam] = max(c, fams.get(fam, 0.0))
     top = sorted(fams.items(), key=lambda kv: -kv[1])[:most]
-    handles = [_patch(color=_danger_cmap()(c), label=f"{_short(f)} ({c:.2f})") for f, c in top]
+    def label(f: str, c: float) -> str:
+        iv = (intervals or {}).get(f)
+        return f"{_short(f)} ({c:.2f}" + (f", {iv[0]:.2f}-{iv[1]:.2f})" if iv else ")")
+
+    handles = [_patch(color=_danger_cmap()(c), label=label(f, c)) for f, c in top]
     if handles:
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
                   title="danger", title_fontsize=8, frameon=False)
@@ -291,8 +299,11 @@ def _nice_step(raw: float) -> float:
 
 def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficients: Mapping[int, float],
                 field: np.ndarray | None = None, title: str = "",
-                goal_distance: np.ndarray | None = None, reached: np.ndarray | None = None) -> Figure:
+                goal_distance: np.ndarray | None = None, reached: np.ndarray | None = None,
+                intervals: Mapping[str, tuple[float, float]] | None = None) -> Figure:
     """The floor plan with objects coloured by danger, the potential field (if given) and paths.
+
+    ``intervals`` (family -> 90 % credible interval of its danger) goes into the legend.
 
     ``goal_distance`` (metres, e.g. :attr:`bimnav.fields.PotentialFields.goal_distance`) is drawn
     as contour lines over the field, where ``reached`` (default: the walkable floor): what the
@@ -315,8 +326,8 @@ def plan_figure(grid: Grid, paths: Sequence[tuple[str, np.ndarray]], coefficient
     draw_objects_by_danger(ax, grid, coefficients)
     for k, (label, wp) in enumerate(paths):
         draw_path(ax, wp, label, PATH_COLOURS[k % len(PATH_COLOURS)])
-    danger_legend(ax, grid, coefficients)
-    ax.set_title("objects coloured by danger", fontsize=9)
+    danger_legend(ax, grid, coefficients, intervals=intervals)
+    ax.set_title("objects coloured by danger" + (" (90% interval)" if intervals else ""), fontsize=9)
     if field is not None:
         fax = axes[0][1]
         im = draw_field(fax, grid, field, "repulsive potential" if goal_distance is None
@@ -380,7 +391,7 @@ def evaluation_figure(ev) -> Figure:
 
 
 def tradeoff_figure(grid: Grid, front: Sequence[Any], coefficients: Mapping[int, float],
-                    marks: Sequence[tuple[str, float, float, str]] = (), title: str = "") -> plt.Figure:
+                    marks: Sequence[tuple[str, float, float, str]] = (), title: str = "") -> Figure:
     """Left: the length/exposure front coloured by detour, with marked plans ``(label, length, exposure,
     marker)``; right: the front's paths over the floor plan, coloured by detour."""
     import matplotlib.cm as cm
@@ -388,11 +399,13 @@ def tradeoff_figure(grid: Grid, front: Sequence[Any], coefficients: Mapping[int,
 
     rows, cols = grid.shape
     aspect = cols / max(rows, 1)
-    fig, (ax, pax) = plt.subplots(1, 2, figsize=(min(20.0, 7.0 + 6.0 * max(1.0, aspect)), 6.4),
-                                  gridspec_kw={"width_ratios": [1.0, max(1.0, aspect)]})
+    fig = new_figure((min(20.0, 7.0 + 6.0 * max(1.0, aspect)), 6.4))
+    ax, pax = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.0, max(1.0, aspect)]})
     detours = np.array([100 * p.detour for p in front]) if front else np.zeros(1)
     norm = Normalize(vmin=0.0, vmax=max(1.0, float(detours.max())))
-    cmap = plt.get_cmap("viridis")
+    import matplotlib
+
+    cmap = matplotlib.colormaps["viridis"]
     L = [p.length_m for p in front]
     X = [p.exposure for p in front]
     ax.plot(L, X, "-", color="#999999", lw=1, zorder=1)
