@@ -11,6 +11,7 @@ import argparse
 import importlib
 import re
 import sys
+from contextlib import contextmanager
 
 from ..errors import BimnavError
 
@@ -71,7 +72,41 @@ def _version() -> str:
 
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that staged outputs are rolled back like on Ctrl-C."""
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated()
+
+
+@contextmanager
+def _sigterm_raises():
+    """Turn SIGTERM into :class:`Terminated` while a command runs (main thread only)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run one command; SIGTERM and Ctrl-C are clean aborts (exit 143 / 130, no output left half-done)."""
+    with _sigterm_raises():
+        try:
+            return _main(argv)
+        except Terminated:
+            print("bimnav: terminated", file=sys.stderr)
+            return 143
+
+
+def _main(argv: list[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(join_negative_points(list(sys.argv[1:] if argv is None else argv)))

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
-from .._files import ensure_dir, write_json, write_text
+from .._files import staged_output, write_json, write_text
 from ..errors import InputError
 from ..mission import PLANNERS
 from ..mission.evaluate import DEFAULT_EVALUATED, evaluate, evaluation_table
@@ -52,12 +51,12 @@ def run(args: argparse.Namespace) -> int:
                 "robot_radius_m": config.robot.radius_m})
     table = evaluation_table(ev)
     if args.out:
-        out = ensure_dir(args.out)
-        write_json(Path(out) / "evaluation.json", doc)
-        write_text(Path(out) / "evaluation.txt", table + "\n")
         from ..report.figures import evaluation_figure, save
 
-        save(evaluation_figure(ev), Path(out) / "evaluation.png")
+        with staged_output(args.out, last=("evaluation.json",)) as stage:
+            save(evaluation_figure(ev), stage / "evaluation.png")
+            write_text(stage / "evaluation.txt", table + "\n")
+            write_json(stage / "evaluation.json", doc)
     if args.json:
         print(json.dumps(doc, indent=2, allow_nan=False))
     else:

@@ -40,11 +40,18 @@ def object_table(scene: Scene, grid: Grid) -> list[dict[str, Any]]:
 
 
 def write_floorplan(out: str | Path, scene: Scene, grid: Grid, title: str) -> dict[str, Path]:
-    """Write floorplan.png, floorplan.npz and objects.json atomically into ``out``."""
-    from ..report.figures import floorplan_figure, save
-    from .._files import atomic_path, ensure_dir, write_json
+    """Write floorplan.png, floorplan.npz and objects.json into ``out``, all or none (staged)."""
+    from .._files import moved, staged_output
 
-    folder = ensure_dir(out)
+    with staged_output(out, last=("floorplan.npz",)) as stage:
+        files = _write_floorplan_files(stage, scene, grid, title)
+    return moved(files, stage, out)
+
+
+def _write_floorplan_files(folder: Path, scene: Scene, grid: Grid, title: str) -> dict[str, Path]:
+    from ..report.figures import floorplan_figure, save
+    from .._files import atomic_path, write_json
+
     npz = folder / "floorplan.npz"
     with atomic_path(npz) as tmp, open(tmp, "wb") as fh:
         np.savez_compressed(fh, walkable=grid.walkable, labels=grid.labels,

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from .._files import ensure_dir
+from .._files import moved, staged_output
 from ..fields import FieldParams, object_coefficients
 from ..grid import Grid
 from ..mission import Plan
@@ -47,13 +47,26 @@ def export_floor(out_dir: str | Path, grid: Grid, dangers: Mapping[str, float] |
     dict
         ``map_yaml``, ``map_pgm``, ``mask_yaml``, ``mask_pgm``, ``filter_info``,
         ``costmap_filters``, ``objects_geojson`` -> path.
+
+    The files are staged and moved in together (:func:`bimnav._files.staged_output`), so a
+    failed export leaves no map without its mask.
     """
+    with staged_output(out_dir, last=("map.yaml",)) as stage:
+        files = write_floor_files(stage, grid, dangers, params, families, potential=potential,
+                                  coefficients=coefficients, min_speed_percent=min_speed_percent)
+    return moved(files, stage, out_dir)
+
+
+def write_floor_files(out: Path, grid: Grid, dangers: Mapping[str, float] | None,
+                      params: FieldParams | None = None, families: Sequence[Mapping[str, Any]] = (), *,
+                      potential: np.ndarray | None = None, coefficients: Mapping[int, float] | None = None,
+                      min_speed_percent: float = DEFAULT_MIN_SPEED_PERCENT) -> dict[str, Path]:
+    """:func:`export_floor`'s files written straight into an existing folder (no staging)."""
     params = params or FieldParams()
     if coefficients is None:
         coefficients = object_coefficients(grid, dangers, params.default_danger, params.boundary_danger)
     if potential is None:
         potential = nav2.danger_potential(grid, coefficients, params)
-    out = ensure_dir(out_dir)
     files: dict[str, Path] = {}
     with nav2.output_errors(out):
         files.update(nav2.write_map(out, grid))
@@ -68,13 +81,22 @@ def export_mission(out_dir: str | Path, grid: Grid, plan: Plan, families: Sequen
 
     The mask is the field the plan searched (its coefficients, smoothing and ``k_rep``); a plan
     without a field (naive A*) gets the mask of ``dangers`` with ``field_params`` (the mission's).
+    Staged like :func:`export_floor`.
     """
+    with staged_output(out_dir, last=("map.yaml",)) as stage:
+        files = write_mission_files(stage, grid, plan, families, dangers, field_params)
+    return moved(files, stage, out_dir)
+
+
+def write_mission_files(out: Path, grid: Grid, plan: Plan, families: Sequence[Mapping[str, Any]],
+                        dangers: Mapping[str, float] | None, field_params: FieldParams | None = None
+                        ) -> dict[str, Path]:
+    """:func:`export_mission`'s files written straight into an existing folder (no staging)."""
     if plan.fields is not None:
-        files = export_floor(out_dir, grid, dangers, plan.fields.params, families,
-                             potential=plan.fields.repulsive_smoothed, coefficients=plan.coefficients)
+        files = write_floor_files(out, grid, dangers, plan.fields.params, families,
+                                  potential=plan.fields.repulsive_smoothed, coefficients=plan.coefficients)
     else:
-        files = export_floor(out_dir, grid, dangers, field_params, families)
-    out = Path(out_dir)
+        files = write_floor_files(out, grid, dangers, field_params, families)
     waypoints = np.asarray(plan.waypoints, dtype=np.float64)
     props = {"planner": plan.planner, "storey": grid.storey, "waypoints": int(len(waypoints)),
              "length_m": round(float(plan.metrics["path_length_m"]), 6)}

@@ -114,12 +114,9 @@ def _band_footprints(objects: list[SceneObject], z_lo: float, z_hi: float, use_c
     if with_mesh:
         cut = lambda mesh: band_footprint(mesh, z_lo, z_hi)  # noqa: E731
         meshes = [objects[i].mesh for i in with_mesh]
-        if use_cache:
-            from ..geometry.footprint_cache import cached_footprints
+        from ..geometry.footprint_cache import cached_footprints
 
-            geoms = cached_footprints(meshes, f"band {z_lo:.6f} {z_hi:.6f} {ALGORITHM_ID}", cut)
-        else:
-            geoms = [cut(m) for m in meshes]
+        geoms = cached_footprints(meshes, f"band {z_lo:.6f} {z_hi:.6f} {ALGORITHM_ID}", cut, cache=use_cache)
         for i, g in zip(with_mesh, geoms, strict=True):
             out[i] = g
     for i, o in enumerate(objects):
@@ -231,7 +228,7 @@ def _on_supporting_slabs(scene: Scene, space_geoms: list, floor_z: float) -> tup
 def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: float = 0.05,
               band: Band = Band(), door_states: Mapping[str, str] | None = None,
               margin: float = 0.25, max_cells: int = MAX_CELLS,
-              progress: Callable[[str], None] | None = None) -> Grid:
+              progress: Callable[[str], None] | None = None, cache: bool = True) -> Grid:
     """Rasterise one storey of a scene into a walkable mask and an object-label grid.
 
     Parameters
@@ -250,6 +247,9 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
         Metres of border around the floor area.
     progress
         Called with one-line messages about the work being done.
+    cache
+        Read band cuts from the on-disk footprint cache; False cuts afresh and replaces the
+        entry (``--no-cache``, ``FloorConfig.cache``).
 
     Returns
     -------
@@ -298,7 +298,7 @@ def floorplan(scene: Scene, *, storey: str | float | None = None, resolution: fl
                   if o.role in BLOCKING_ROLES or (o.role == "door" and o.id in closed_ids)]
     if progress:
         progress(f"cutting {len(candidates)} objects at {z_lo:.2f}..{z_hi:.2f} m")
-    cut = _band_footprints(candidates, z_lo, z_hi, use_cache=scene.metadata.get("cache", True))
+    cut = _band_footprints(candidates, z_lo, z_hi, use_cache=cache)
     blocking: list[tuple[SceneObject, object]] = []
     for o, geom in zip(candidates, cut, strict=True):
         if o.role == "stair" and _valid(geom):

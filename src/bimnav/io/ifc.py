@@ -243,17 +243,16 @@ def _door_openings(products: list) -> dict[int, Any]:
 
 def _meshes(path: Path, model, elements: list, settings_key: dict, use_cache: bool,
             report: Callable[[str], None] | None) -> tuple[dict[int, Mesh], bool]:
-    key = None
+    # --no-cache replaces the entry: it is written, never read.
+    key = ifc_cache.cache_key(ifc_cache.file_sha256(path), settings_key)
     if use_cache:
-        key = ifc_cache.cache_key(ifc_cache.file_sha256(path), settings_key)
         cached = ifc_cache.load_meshes(key)
         if cached is not None:
             if report:
                 report(f"geometry of {path.name} from the cache")
             return cached, True
     meshes = tessellate(model, elements, report=report, label=path.name)
-    if key is not None:
-        ifc_cache.save_meshes(key, meshes)
+    ifc_cache.save_meshes(key, meshes)
     return meshes, False
 
 

@@ -3,24 +3,27 @@
 Entries live in the user cache folder (``platformdirs.user_cache_dir("bimnav")/ifc``, or
 ``$BIMNAV_CACHE_DIR/ifc``) and are keyed by the file's SHA-256, the geometry settings and the
 bimnav and IfcOpenShell versions. Entries are written to a temporary file and renamed into
-place, so a crash or a concurrent run never leaves a half-written entry.
+place, so a crash or a concurrent run never leaves a half-written entry, and each carries its
+format version and checksum (:func:`bimnav._cache.read_entry`): a bad entry is reported once
+as a warning, deleted and tessellated again.
 """
 
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .._cache import CACHE_ENV, cache_folder, write_atomic
+from .._cache import CACHE_ENV, cache_folder, read_entry, reject_entry, write_entry
 from ..scene import Mesh
 
 __all__ = ["CACHE_ENV", "cache_dir", "cache_key", "file_sha256", "load_meshes", "save_meshes"]
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 
 
 def cache_dir() -> Path:
@@ -52,29 +55,46 @@ def cache_key(sha256: str, settings: dict[str, Any]) -> str:
 
 
 def load_meshes(key: str) -> dict[int, Mesh] | None:
-    """The cached meshes by STEP id, or None when there is no usable entry."""
+    """The cached meshes by STEP id, or None when there is no usable entry (a bad one is deleted)."""
     path = cache_dir() / f"{key}.npz"
-    if not path.is_file():
+    payload = read_entry(path, FORMAT_VERSION)
+    if payload is None:
         return None
     try:
-        with np.load(path, allow_pickle=False) as data:
-            ids = data["ids"]
-            n_verts = data["n_verts"]
-            n_faces = data["n_faces"]
-            verts = data["verts"]
-            faces = data["faces"]
-    except (OSError, ValueError, KeyError, EOFError):
-        return None  # unreadable entry: tessellate again (and overwrite it)
-    v_end = np.cumsum(n_verts)
-    f_end = np.cumsum(n_faces)
-    if len(v_end) and (v_end[-1] != len(verts) or f_end[-1] != len(faces)):
+        with np.load(io.BytesIO(payload), allow_pickle=False) as data:
+            ids, n_verts, n_faces = data["ids"], data["n_verts"], data["n_faces"]
+            verts, faces = data["verts"], data["faces"]
+        out = _unpack(ids, n_verts, n_faces, verts, faces)
+    except (OSError, ValueError, KeyError, EOFError, TypeError, IndexError) as exc:
+        reject_entry(path, f"unreadable arrays: {type(exc).__name__}")
         return None
+    if isinstance(out, str):
+        reject_entry(path, out)
+        return None
+    return out
+
+
+def _unpack(ids: np.ndarray, n_verts: np.ndarray, n_faces: np.ndarray, verts: np.ndarray,
+            faces: np.ndarray) -> dict[int, Mesh] | str:
+    """The meshes of an entry, or what is wrong with it."""
+    n = len(ids)
+    if not (ids.ndim == n_verts.ndim == n_faces.ndim == 1 and len(n_verts) == n == len(n_faces)):
+        return "inconsistent counts"
+    if verts.ndim != 2 or verts.shape[1] != 3 or faces.ndim != 2 or faces.shape[1] != 3:
+        return "bad array shapes"
+    if (n_verts < 0).any() or (n_faces < 0).any() or int(n_verts.sum()) != len(verts) \
+            or int(n_faces.sum()) != len(faces):
+        return "counts do not add up"
+    if not np.isfinite(verts).all():
+        return "non-finite vertices"
+    v_end, f_end = np.cumsum(n_verts), np.cumsum(n_faces)
     out: dict[int, Mesh] = {}
     for i, step_id in enumerate(ids.tolist()):
-        v0 = v_end[i] - n_verts[i]
-        f0 = f_end[i] - n_faces[i]
-        out[int(step_id)] = Mesh(verts[v0:v_end[i]].astype(np.float64),
-                                 faces[f0:f_end[i]].astype(np.int64))
+        v0, f0 = int(v_end[i] - n_verts[i]), int(f_end[i] - n_faces[i])
+        f = faces[f0:f_end[i]].astype(np.int64)
+        if len(f) and (f.min() < 0 or f.max() >= n_verts[i]):
+            return "face indices out of range"
+        out[int(step_id)] = Mesh(verts[v0:v_end[i]].astype(np.float64), f)
     return out
 
 
@@ -91,4 +111,6 @@ def save_meshes(key: str, meshes: dict[int, Mesh]) -> Path | None:
         "faces": (np.concatenate([m.faces for m in parts]) if parts else np.zeros((0, 3))).astype(np.int32),
     }
     target = folder / f"{key}.npz"
-    return target if write_atomic(target, lambda fh: np.savez(fh, **arrays)) else None
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    return target if write_entry(target, buffer.getvalue(), FORMAT_VERSION) else None

@@ -178,7 +178,7 @@ def cut_floor(scene: Scene, config: MissionConfig, progress: Progress | None = N
     say("building the floor plan")
     grid = floorplan(scene, storey=config.floor.storey, resolution=config.floor.resolution_m,
                      band=Band(height=robot.height_m, clearance=robot.floor_clearance_m),
-                     door_states=config.floor.door_states, progress=progress)
+                     door_states=config.floor.door_states, progress=progress, cache=config.floor.cache)
     if grid.storey:
         say(f"storey {grid.storey!r}: {grid.shape[0]} x {grid.shape[1]} cells at {grid.resolution} m")
     return grid

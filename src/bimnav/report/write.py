@@ -13,7 +13,7 @@ from ..grid import Grid
 from ..mission import MissionResult, Plan
 from .explain import explain
 from .figures import field_figure, plan_figure, save
-from .._files import ensure_dir, write_json, write_text
+from .._files import moved, staged_output, write_json, write_text
 
 TIME_KEYS = ("time_s", "search_time_s")
 
@@ -72,18 +72,24 @@ def _walk_contours(fields: Any) -> dict[str, Any]:
 def write_outputs(out_dir: str | Path, result: MissionResult, *, field_figures: bool = False) -> dict[str, Path]:
     """Write a mission's files into ``out_dir`` and return their paths by kind.
 
-    Exports (``config.outputs.exports``) come first and the report last, so a run that fails
-    half-way leaves no complete-looking report behind.
+    The files are written into a staging folder and moved in only when all are complete, the
+    report last (:func:`bimnav._files.staged_output`): a run that fails or is interrupted
+    half-way leaves the previous complete set, or nothing new.
     """
+    with staged_output(out_dir) as stage:
+        files = _write_all(stage, result, field_figures)
+    return moved(files, stage, out_dir)
+
+
+def _write_all(out: Path, result: MissionResult, field_figures: bool) -> dict[str, Path]:
     grid, plans, chosen = result.grid, result.plans, result.chosen
     outputs = result.config.outputs
     families = result.floor.danger_rows
-    out = ensure_dir(out_dir)
     files: dict[str, Path] = {}
     if "nav2" in outputs.exports:
-        from ..export.mission import export_mission
+        from ..export.mission import write_mission_files
 
-        files.update(export_mission(out, grid, chosen, families, result.floor.danger_of, result.config.fields))
+        files.update(write_mission_files(out, grid, chosen, families, result.floor.danger_of, result.config.fields))
     report = build_report(result)
     mission = result.mission_info()
     baseline = next((r for r in report["results"] if r["planner"] == result.config.baseline), None)
