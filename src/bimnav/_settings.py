@@ -68,6 +68,15 @@ class Settings(BaseModel):
         except ValidationError as exc:
             raise validation_message(exc, type(self).__name__, type(self)) from None
 
+    def __setattr__(self, name: str, value: Any) -> None:
+        # Settings are shared (defaults, a floor's config): changing one in place would change
+        # every later run that uses it, so assignment is refused like any other bad setting.
+        raise InputError(f"{type(self).__name__} settings are frozen: cannot set {name!r}",
+                         "make a changed copy with .model_copy(update={...})")
+
+    def __delattr__(self, name: str) -> None:
+        raise InputError(f"{type(self).__name__} settings are frozen: cannot delete {name!r}")
+
     @classmethod
     def checked(cls, data: Any) -> Any:
         """``model_validate`` with the same error contract as the constructor."""

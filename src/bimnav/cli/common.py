@@ -11,10 +11,8 @@ import argparse
 import sys
 import time
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
-from ..errors import InputError
 from ..mission import MissionConfig
 
 DEFAULTS = MissionConfig()
@@ -149,10 +147,10 @@ def add_planner_options(p: argparse.ArgumentParser) -> None:
 
 
 def read_context_file(path: str) -> str | None:
-    try:
-        return Path(path).read_text(encoding="utf-8").strip() or None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read the context file {path}: {getattr(exc, 'strerror', None) or exc}") from None
+    """The text of ``--context-file`` (bounded: a regular UTF-8 file of at most MAX_CONTEXT_BYTES)."""
+    from .._readers import MAX_CONTEXT_BYTES, read_text
+
+    return read_text(path, "the context file", MAX_CONTEXT_BYTES, "MAX_CONTEXT_BYTES").strip() or None
 
 
 def mission_config(args: argparse.Namespace, **top: Any) -> MissionConfig:

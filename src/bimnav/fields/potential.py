@@ -11,6 +11,10 @@ from pydantic import Field
 
 from .._settings import Settings
 
+#: Smallest decay length accepted (metres): below it exp(-D/lambda) underflows to 0 one cell
+#: away and 0/0 at contact, and the field would carry no information.
+MIN_DECAY_M = 1e-3
+
 from ..search.geodesic import MAX_DENSITY
 from .attractive import Attraction, goal_distance, walking_distance
 from .repulsive import repulsive_field
@@ -36,7 +40,7 @@ class FieldParams(Settings):
     """
 
     k_rep: float = Field(1.0, gt=0, le=1e6, description="repulsive strength (metres of detour per unit danger at contact)")
-    decay_m: float = Field(0.3, gt=0, le=100, description="decay length lambda of exp(-D/lambda), metres")
+    decay_m: float = Field(0.3, ge=MIN_DECAY_M, le=100, description="decay length lambda of exp(-D/lambda), metres")
     epsilon: float = Field(1e-3, gt=0, lt=1, description="cut-off below which a repulsive term is dropped")
     k_att: float = Field(1.0, ge=0, le=1e6, description="attractive coefficient of 0.5*k_att*D_goal")
     smoothing_sigma_m: float = Field(0.5, ge=0, le=100, description="Gaussian smoothing sigma, metres (0 = off)")

@@ -69,6 +69,12 @@ def mission_cells(grid: Grid, traversable: np.ndarray, start_xy: tuple[float, fl
             raise MissionError(f"{what} ({xy[0]:.2f}, {xy[1]:.2f}) is closer to an obstacle than the robot radius",
                                _nearest_free_hint(grid, traversable, rc))
         cells.append(rc)
+    if cells[0] == cells[1]:
+        # A zero-length "path" has no length ratio, ADO gain or bound to report: refuse it
+        # before anything is written, as a mistake in the mission, not a plan.
+        apart = float(np.hypot(goal_xy[0] - start_xy[0], goal_xy[1] - start_xy[1]))
+        raise MissionError(f"start and goal are the same cell ({apart:.3f} m apart, cells of {grid.resolution:g} m): "
+                           "there is nothing to plan", "choose a goal at least one cell away from the start")
     structure = np.ones((3, 3), bool) if allow_corner_cutting else None  # None: 4-connected
     components, _ = ndimage.label(traversable, structure=structure)
     if components[cells[0]] != components[cells[1]]:

@@ -28,6 +28,16 @@ def grid_frame(bounds: tuple[float, float, float, float], resolution: float,
     x0, y0, x1, y1 = (float(b) for b in bounds)
     if not all(math.isfinite(v) for v in (x0, y0, x1, y1, resolution)) or resolution <= 0:
         raise ResourceLimitError(f"cannot lay a grid over bounds {bounds} at resolution {resolution}")
+    # Count cells in floating point first: at a resolution of 1e-300 m the counts overflow
+    # anything an int-to-float conversion (or numpy) can take.
+    fcols = max(1.0, (x1 - x0 + 2 * margin) / resolution)  # Python floats: inf, never OverflowError
+    frows = max(1.0, (y1 - y0 + 2 * margin) / resolution)
+    if not (math.isfinite(fcols) and math.isfinite(frows)) or fcols * frows > 2.0 * max_cells:
+        raise ResourceLimitError(
+            f"a grid over {x1 - x0:.6g} x {y1 - y0:.6g} m at {resolution:g} m would need more memory than allowed "
+            f"(over the MAX_CELLS limit)",
+            f"use a coarser --resolution (the limit is {max_cells / 1e6:.0f} M cells)",
+        )
     ox = math.floor((x0 - margin) / resolution) * resolution
     oy = math.floor((y0 - margin) / resolution) * resolution
     cols = max(1, int(math.ceil((x1 + margin - ox) / resolution - 1e-9)))

@@ -21,15 +21,22 @@ Coordinates are world metres (x right, y up). The JSON Schema is
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import shapely
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 from shapely import affinity
 from shapely.geometry import Point, Polygon, box
 
+from .._readers import MAX_SCENE_BYTES, decode_text, parse_json, read_bytes
 from ..errors import InputError
 from ..scene import Scene, SceneObject, Storey
 
@@ -208,19 +215,20 @@ def parse_scene(data: Any, source: str | None = None) -> Scene:
                  metadata={"name": model.name, "missions": [m.model_dump() for m in model.missions]})
 
 
-def load_scene_json(path: str | Path, **_: Any) -> Scene:
-    """Read a bimnav JSON scene file."""
+def load_scene_json(path: str | Path, *, progress: Any = None, cache: bool = True) -> Scene:
+    """Read a bimnav JSON scene file (bounded: see :mod:`bimnav._readers`).
+
+    ``progress`` and ``cache`` are accepted for symmetry with the other readers (a scene loads
+    in one step and has no cache).
+    """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise InputError(f"{p.name} is not UTF-8 text; is it really a JSON scene?") from None
+    text = decode_text(read_bytes(p, "the scene", MAX_SCENE_BYTES, "MAX_SCENE_BYTES"), p.name)
     if not text.strip():
         raise InputError(f"{p.name} is empty", "a scene needs at least a floor polygon")
     try:
-        data = json.loads(text, parse_constant=_reject_constant)
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{p.name} is not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
+        data = parse_json(text, p.name, parse_constant=_reject_constant)
+    except InputError:
+        raise
     except ValueError as exc:
         raise InputError(f"{p.name}: {exc}") from None
     return parse_scene(data, source=str(p))

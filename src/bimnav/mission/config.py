@@ -8,12 +8,10 @@ keeps its own copy of a setting.
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Literal
 
-import yaml
 from pydantic import Field, field_validator, model_validator
 
 from .._settings import Settings
@@ -114,8 +112,7 @@ class MissionConfig(Settings):
     >>> cfg.robot.radius_m = 1.0
     Traceback (most recent call last):
     ...
-    pydantic_core._pydantic_core.ValidationError: 1 validation error for RobotConfig
-    ...
+    bimnav.errors.InputError: RobotConfig settings are frozen: cannot set 'radius_m' (make a changed copy ...)
     >>> MissionConfig(planners=("dijkstra",))
     Traceback (most recent call last):
     ...
@@ -172,16 +169,12 @@ class MissionConfig(Settings):
         ``fields:``, ``search:``, ``planners:``, ``baseline:``, ``outputs:``); anything else
         is an :class:`InputError`.
         """
+        from .._readers import parse_toml, parse_yaml, read_text
+
         p = Path(path)
-        try:
-            text = p.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise InputError(f"cannot read the config file {p}: {exc}") from None
-        try:
-            data = tomllib.loads(text) if p.suffix.lower() == ".toml" else yaml.safe_load(text)
-        except (tomllib.TOMLDecodeError, yaml.YAMLError) as exc:
-            raise InputError(f"the config file {p} is not valid {'TOML' if p.suffix.lower() == '.toml' else 'YAML'}: "
-                             f"{str(exc).splitlines()[0]}") from None
+        text = read_text(p, "the config file")
+        what = f"the config file {p}"
+        data = parse_toml(text, what) if p.suffix.lower() == ".toml" else parse_yaml(text, what)
         if data is None:
             data = {}
         if not isinstance(data, dict):

@@ -57,8 +57,9 @@ def explain(chosen: Mapping[str, Any], baseline: Mapping[str, Any] | None, famil
         )]
     bound = chosen.get("bound")
     if chosen["planner"].startswith("mha") and bound:
+        shortest = baseline["path_length_m"] if baseline else 0.0
         lines += ["", f"MHA* guarantees a path at most w1*w2 = {bound:.2f} times the shortest one; this one is "
-                      + (f"{chosen['path_length_m'] / baseline['path_length_m']:.2f} times." if baseline else "within it.")]
+                      + (f"{chosen['path_length_m'] / shortest:.2f} times." if shortest else "within it.")]
     near = _by_family(chosen.get("closest_approach", []))
     base_near = _by_family(baseline.get("closest_approach", [])) if baseline else {}
     ranked = sorted(near.values(), key=lambda r: (-r["danger"], r["closest_m"]))[:most]

@@ -11,14 +11,11 @@ Family names match exactly first, then ignoring case, spaces and punctuation.
 
 from __future__ import annotations
 
-import json
 import math
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
-
-import yaml
 
 from bimnav.errors import InputError
 from bimnav.scene import Family
@@ -61,16 +58,12 @@ def load_manual(path: str | Path) -> dict[str, Rating]:
         When the file is missing, not YAML/JSON, of another shape, or a value is not a number
         in [0, 1] (the message names the family).
     """
+    from .._readers import parse_json, parse_yaml, read_text
+
     path = Path(path)
-    try:
-        text = path.read_text("utf-8")
-    except OSError as exc:
-        raise InputError(f"Cannot read the manual danger file {path}: {exc.strerror or exc}.") from None
-    try:
-        data = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
-    except (ValueError, yaml.YAMLError) as exc:
-        raise InputError(f"The manual danger file {path.name} is not valid "
-                         f"{'JSON' if path.suffix.lower() == '.json' else 'YAML'}: {str(exc).splitlines()[0]}.") from None
+    text = read_text(path, "the manual danger file")
+    what = f"the manual danger file {path.name}"
+    data = parse_json(text, what) if path.suffix.lower() == ".json" else parse_yaml(text, what)
     entries: dict[str, Rating] = {}
     if isinstance(data, dict):
         for family, spec in data.items():
