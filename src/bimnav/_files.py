@@ -41,7 +41,11 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
         raise OutputError(f"cannot write {target}: {exc.strerror or exc}", "choose another --out") from None
     os.close(fd)
     try:
-        yield Path(tmp)
+        try:
+            yield Path(tmp)
+        except OSError as exc:  # a full disk (or ulimit -f), a vanished folder: one line, not a traceback
+            raise OutputError(f"cannot write {target.name}: {exc.strerror or exc}",
+                              "free some space or choose another --out") from None
         try:
             os.chmod(tmp, 0o666 & ~_umask())  # mkstemp creates 0600; give the file the usual mode
             os.replace(tmp, target)

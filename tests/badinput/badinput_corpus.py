@@ -145,7 +145,9 @@ class Case:
 
     ``options`` keys: storey, resolution, start, goal, robot_radius, door ({name: state}),
     robot_height, floor_clearance, field ({FieldParams field: value}), manual / overrides (danger
-    file makers), assessor, out (callable tmp -> output folder), min_speed_percent.
+    file makers), assessor, out (callable tmp -> output folder), min_speed_percent, config and
+    context_file (file makers), previous (True: ``out`` holds a complete set from a good run
+    first, which must be left byte for byte).
     ``lib_exc`` is the library's exception when it differs from the CLI's (pydantic models).
     """
 
@@ -170,7 +172,7 @@ def out_is_file(tmp: Path) -> Path:
 
 def out_with_folder_named(name: str) -> Callable[[Path], Path]:
     def make(tmp: Path) -> Path:
-        (tmp / "out" / name).mkdir(parents=True)
+        (tmp / "out" / name).mkdir(parents=True, exist_ok=True)
         return tmp / "out"
     return make
 
@@ -313,6 +315,213 @@ CASES: list[Case] = [
 ]
 
 
+
+# --- hostile cases (issue 12) ---------------------------------------------------------------
+
+
+def link_to(target: str, name: str) -> Callable[[Path], Path]:
+    """A file named ``name`` that is really ``target`` (a device such as /dev/zero)."""
+    def make(tmp: Path) -> Path:
+        p = tmp / name
+        if not p.is_symlink():
+            p.symlink_to(target)
+        return p
+    return make
+
+
+def fifo(name: str) -> Callable[[Path], Path]:
+    """A named pipe nobody writes to: reading it would hang forever."""
+    def make(tmp: Path) -> Path:
+        import os
+
+        p = tmp / name
+        if not p.exists():
+            os.mkfifo(p)
+        return p
+    return make
+
+
+def sparse(name: str, size: int) -> Callable[[Path], Path]:
+    """A file of ``size`` bytes that takes no disk space."""
+    def make(tmp: Path) -> Path:
+        p = tmp / name
+        with open(p, "wb") as fh:
+            fh.truncate(size)
+        return p
+    return make
+
+
+def nested_json(depth: int) -> str:
+    return "[" * depth + "]" * depth
+
+
+BILLION_LAUGHS = "a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n" + "".join(
+    f"{chr(98 + i)}: &{chr(98 + i)} [{', '.join(['*' + chr(97 + i)] * 9)}]\n" for i in range(8))
+DEEP_YAML = "[" * 100_000 + "]" * 100_000 + "\n"
+NOT_UTF8_YAML = b"Grinder: 0.5  # \xff\xfe latin-1 \xe9\n"
+
+
+def rosmap_parts(meta: dict[str, Any] | None = None, image: Callable[[Path], Path] | None = None,
+                 yaml_maker: Callable[[Path], Path] | None = None) -> Callable[[Path], Path]:
+    """A ROS map whose image (or YAML) comes from a maker (a device, a FIFO, a huge header)."""
+    def make(tmp: Path) -> Path:
+        if yaml_maker is not None:
+            return yaml_maker(tmp)
+        img = image(tmp) if image is not None else None
+        p = tmp / "map.yaml"
+        p.write_text(json.dumps({**MAP, **(meta or {}), **({"image": img.name} if img is not None else {})}))
+        return p
+    return make
+
+
+def pgm_header(cols: int, rows: int) -> Callable[[Path], Path]:
+    """A PGM that claims ``cols x rows`` pixels (the decoder refuses or fails before reading them)."""
+    return write("big.pgm", f"P5\n{cols} {rows}\n255\n".encode() + bytes(64))
+
+
+def wall_map(occupied_thresh: float, free_thresh: float, wall_value: int, free_value: int = 254,
+             **meta: Any) -> Callable[[Path], Path]:
+    """A free map cut in two by a wall of pixel value ``wall_value``: start left, goal right.
+
+    The wall is occupied for map_server (it tests ``occupied_thresh < p`` first) and was read
+    as free when ``p < free_thresh`` was tested first.
+    """
+    pixels = np.full((40, 120), free_value)
+    pixels[:, 58:62] = wall_value
+    return rosmap({**MAP, "occupied_thresh": occupied_thresh, "free_thresh": free_thresh, **meta}, pgm(pixels))
+
+
+def config_file(text: str | bytes, name: str = "mission.yaml") -> Callable[[Path], Path]:
+    return write(name, text)
+
+
+def out_with_folder(name: str, previous: bool = False) -> Callable[[Path], Path]:
+    """``out`` where ``name`` is a folder (so that file cannot be put in place at the end)."""
+    def make(tmp: Path) -> Path:
+        (tmp / "out" / name).mkdir(parents=True, exist_ok=True)
+        return tmp / "out"
+    return make
+
+
+ON_MAP = {"start": (0.5, 1.0), "goal": (5.5, 1.0)}
+TWO_PLACES = {"robot_radius": 0.1}
+DEV_ZERO = "/dev/zero"
+
+HOSTILE: list[Case] = [
+    # files that are not files: devices, FIFOs, sizes, depth, aliases, encodings
+    Case("json-dev-zero", link_to(DEV_ZERO, "zero.json"), InputError, "character device"),
+    Case("json-dev-null", link_to("/dev/null", "null.json"), InputError, "character device"),
+    Case("json-fifo", fifo("pipe.json"), InputError, "fifo"),
+    Case("json-huge-sparse", sparse("huge.json", (256 << 20) + 1), ResourceLimitError, "MAX_SCENE_BYTES"),
+    Case("json-nested-100k", write("deep.json", nested_json(100_000)), ResourceLimitError, "MAX_DEPTH"),
+    Case("json-nested-65", write("deep65.json", nested_json(65)), ResourceLimitError, "MAX_DEPTH"),
+    Case("json-nested-in-field", write("deepfield.json", json.dumps(SCENE)[:-1] + ', "x": ' + nested_json(5000) + "}"),
+         ResourceLimitError, "MAX_DEPTH"),
+    Case("json-latin1", write("scene.json", json.dumps(SCENE).replace("room", "r\u00e9um").encode("utf-8")
+                                                .replace("é".encode(), b"\xe9")), InputError, "not utf-8"),
+    Case("map-yaml-dev-zero", link_to(DEV_ZERO, "zero.yaml"), InputError, "character device"),
+    Case("map-yaml-fifo", fifo("pipe.yaml"), InputError, "fifo"),
+    Case("map-yaml-huge-sparse", sparse("huge.yaml", (16 << 20) + 1), ResourceLimitError, "MAX_SIDE_FILE_BYTES"),
+    Case("map-yaml-billion-laughs", write("map.yaml", BILLION_LAUGHS), ResourceLimitError, "MAX_YAML_ALIASES"),
+    Case("map-yaml-one-alias", write("map.yaml", "image: &i map.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nx: *i\n"),
+         ResourceLimitError, "MAX_YAML_ALIASES"),
+    Case("map-yaml-nested-100k", write("map.yaml", DEEP_YAML), ResourceLimitError, "MAX_DEPTH"),
+    Case("map-yaml-block-nested", write("map.yaml", "".join(" " * i + "k:\n" for i in range(200)) + " " * 200 + "v\n"),
+         ResourceLimitError, "MAX_DEPTH"),
+    Case("map-yaml-not-utf8", write("map.yaml", b"image: m\xe4p.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n"),
+         InputError, "not utf-8"),
+    Case("map-image-dev-zero", rosmap_parts(image=link_to(DEV_ZERO, "zero.pgm")), InputError, "character device"),
+    Case("map-image-fifo", rosmap_parts(image=fifo("pipe.pgm")), InputError, "fifo"),
+    Case("map-image-folder", rosmap_parts(image=lambda tmp: (tmp / "img.pgm").mkdir(exist_ok=True) or tmp / "img.pgm"),
+         InputError, "a folder"),
+    Case("map-image-huge-sparse", rosmap_parts(image=sparse("huge.pgm", (512 << 20) + 1)), ResourceLimitError,
+         "MAX_IMAGE_BYTES"),
+    Case("map-image-61M-pixels", rosmap_parts(image=pgm_header(7850, 7800)), ResourceLimitError, "MAX_CELLS"),
+    Case("map-image-81M-pixels", rosmap_parts(image=pgm_header(9000, 9000)), ResourceLimitError, "MAX_CELLS"),
+    Case("map-image-119M-pixels", rosmap_parts(image=pgm_header(10900, 10900)), ResourceLimitError, "MAX_CELLS"),
+    Case("map-image-130M-pixels", rosmap_parts(image=pgm_header(11402, 11402)), ResourceLimitError, "MAX_CELLS"),
+    Case("manual-dev-zero", GOOD_SCENE, InputError, "character device", {"manual": link_to(DEV_ZERO, "zero.yaml")}),
+    Case("manual-fifo", GOOD_SCENE, InputError, "fifo", {"manual": fifo("dangers.yaml")}),
+    Case("manual-huge-sparse", GOOD_SCENE, ResourceLimitError, "MAX_SIDE_FILE_BYTES",
+         {"manual": sparse("dangers.yaml", (16 << 20) + 1)}),
+    Case("manual-billion-laughs", GOOD_SCENE, ResourceLimitError, "MAX_YAML_ALIASES", {"manual": manual(BILLION_LAUGHS)}),
+    Case("manual-nested-100k", GOOD_SCENE, ResourceLimitError, "MAX_DEPTH", {"manual": manual(DEEP_YAML)}),
+    Case("manual-json-nested-100k", GOOD_SCENE, ResourceLimitError, "MAX_DEPTH",
+         {"manual": write("dangers.json", '{"Grinder": ' + nested_json(100_000) + "}")}),
+    Case("manual-not-utf8", GOOD_SCENE, InputError, "not utf-8", {"manual": write("dangers.yaml", NOT_UTF8_YAML)}),
+    Case("overrides-dev-zero", GOOD_SCENE, InputError, "character device", {"overrides": link_to(DEV_ZERO, "o.yaml")}),
+    Case("overrides-fifo", GOOD_SCENE, InputError, "fifo", {"overrides": fifo("overrides.yaml")}),
+    Case("overrides-billion-laughs", GOOD_SCENE, ResourceLimitError, "MAX_YAML_ALIASES",
+         {"overrides": manual(BILLION_LAUGHS)}),
+    Case("overrides-not-utf8", GOOD_SCENE, InputError, "not utf-8", {"overrides": write("o.yaml", NOT_UTF8_YAML)}),
+    Case("context-dev-zero", GOOD_SCENE, InputError, "character device", {"context_file": link_to(DEV_ZERO, "ctx.txt")}),
+    Case("context-fifo", GOOD_SCENE, InputError, "fifo", {"context_file": fifo("ctx.txt")}),
+    Case("context-too-big", GOOD_SCENE, ResourceLimitError, "MAX_CONTEXT_BYTES",
+         {"context_file": write("ctx.txt", "grinder in use. " * 5000)}),
+    Case("context-not-utf8", GOOD_SCENE, InputError, "not utf-8", {"context_file": write("ctx.txt", b"Schwei\xdfen")}),
+    Case("context-missing", GOOD_SCENE, InputError, "cannot read the context file",
+         {"context_file": lambda tmp: tmp / "no-context.txt"}),
+    Case("config-dev-zero", GOOD_SCENE, InputError, "character device", {"config": link_to(DEV_ZERO, "c.yaml")}),
+    Case("config-fifo", GOOD_SCENE, InputError, "fifo", {"config": fifo("c.yaml")}),
+    Case("config-billion-laughs", GOOD_SCENE, ResourceLimitError, "MAX_YAML_ALIASES", {"config": config_file(BILLION_LAUGHS)}),
+    Case("config-alias-merge", GOOD_SCENE, ResourceLimitError, "MAX_YAML_ALIASES",
+         {"config": config_file("base: &b {radius_m: 0.2}\nrobot:\n  <<: *b\n")}),
+    Case("config-nested-100k", GOOD_SCENE, ResourceLimitError, "MAX_DEPTH", {"config": config_file(DEEP_YAML)}),
+    Case("config-toml-nested", GOOD_SCENE, ResourceLimitError, "MAX_DEPTH",
+         {"config": config_file("x = " + nested_json(5000) + "\n", "mission.toml")}),
+    Case("config-not-utf8", GOOD_SCENE, InputError, "not utf-8", {"config": config_file(b"robot:\n  radius_m: 0.2 # \xff\n")}),
+    Case("config-huge-sparse", GOOD_SCENE, ResourceLimitError, "MAX_SIDE_FILE_BYTES",
+         {"config": sparse("c.yaml", (16 << 20) + 1)}),
+    # size guards
+    Case("resolution-1e-300", GOOD_SCENE, InputError, "resolution", {"resolution": 1e-300}),
+    Case("resolution-1e300", GOOD_SCENE, InputError, "resolution", {"resolution": 1e300}),
+    Case("decay-1e-300", GOOD_SCENE, InputError, "decay", {"field": {"decay_m": 1e-300}}),
+    Case("decay-1e-5", GOOD_SCENE, InputError, "decay", {"field": {"decay_m": 1e-5}}),
+    Case("decay-negative", GOOD_SCENE, InputError, "decay", {"field": {"decay_m": -0.3}}),
+    # silently wrong before: now an error
+    Case("start-equals-goal", GOOD_SCENE, MissionError, "same cell", {"start": (1.0, 1.0), "goal": (1.0, 1.0)}),
+    Case("start-1cm-from-goal", GOOD_SCENE, MissionError, "same cell", {"start": (1.01, 1.01), "goal": (1.02, 1.01)}),
+    Case("start-equals-goal-astar", GOOD_SCENE, MissionError, "same cell",
+         {"start": (4.5, 1.5), "goal": (4.5, 1.5), "planner": "astar"}),
+    Case("map-occupied-below-free-wall", wall_map(0.3, 0.5, 153), NoPathError, "cannot be reached", TWO_PLACES),
+    Case("map-occupied-below-free-negate", wall_map(0.3, 0.5, 102, negate=1, free_value=1), NoPathError,
+         "cannot be reached", TWO_PLACES),
+    Case("map-occupied-below-free-scale", wall_map(0.2, 0.7, 100, mode="scale"), NoPathError, "cannot be reached",
+         TWO_PLACES),
+    # outputs: staged, so a failure at the end leaves nothing new, or the previous complete set
+    Case("out-plan-png-is-a-folder", GOOD_SCENE, OutputError, "plan.png", {"out": out_with_folder("plan.png")}),
+    Case("out-explanation-is-a-folder", GOOD_SCENE, OutputError, "explanation.md",
+         {"out": out_with_folder("explanation.md")}),
+    Case("out-path-json-is-a-folder", GOOD_SCENE, OutputError, "path.json", {"out": out_with_folder("path.json")}),
+    Case("export-mask-is-a-folder", GOOD_SCENE, OutputError, "danger_mask.pgm",
+         {"out": out_with_folder("danger_mask.pgm")}, command="export"),
+    Case("export-geojson-is-a-folder", GOOD_SCENE, OutputError, "objects.geojson",
+         {"out": out_with_folder("objects.geojson")}, command="export"),
+    Case("floorplan-npz-is-a-folder", GOOD_SCENE, OutputError, "floorplan.npz",
+         {"out": out_with_folder("floorplan.npz")}, command="floorplan"),
+    Case("floorplan-png-is-a-folder", GOOD_SCENE, OutputError, "floorplan.png",
+         {"out": out_with_folder("floorplan.png")}, command="floorplan"),
+    Case("compare-field-figure-is-a-folder", GOOD_SCENE, OutputError, "field_after_smoothing.png",
+         {"out": out_with_folder("field_after_smoothing.png")}, command="compare"),
+    Case("previous-set-then-bad-resolution", GOOD_SCENE, InputError, "resolution",
+         {"previous": True, "resolution": -1.0}),
+    Case("previous-set-then-start-in-obstacle", GOOD_SCENE, MissionError, "inside 'grinder'",
+         {"previous": True, "goal": (3.0, 1.0)}),
+    Case("previous-set-then-report-blocked", GOOD_SCENE, OutputError, "report.json",
+         {"previous": True, "block": "report.json"}),
+    Case("previous-set-then-same-cell", GOOD_SCENE, MissionError, "same cell",
+         {"previous": True, "start": (2.0, 1.0), "goal": (2.0, 1.0)}),
+    Case("previous-set-then-manual-fifo", GOOD_SCENE, InputError, "fifo", {"previous": True, "manual": fifo("d.yaml")}),
+    Case("previous-export-then-mask-blocked", GOOD_SCENE, OutputError, "danger_mask.yaml",
+         {"previous": True, "block": "danger_mask.yaml"}, command="export"),
+    Case("previous-export-then-bad-model", write("empty.json", b""), InputError, "is empty", {"previous": True},
+         command="export"),
+    Case("previous-floorplan-then-bad-model", link_to(DEV_ZERO, "z.json"), InputError, "character device",
+         {"previous": True}, command="floorplan"),
+]
+CASES += HOSTILE
+
+
 # --- running a case --------------------------------------------------------------------------
 
 
@@ -321,9 +530,50 @@ def output_dir(case: Case, tmp: Path) -> Path:
     return maker(tmp) if maker else tmp / "out"
 
 
+def setup_out(case: Case, tmp: Path, previous: dict[str, Path] | None = None) -> Path:
+    """Make the case's output folder: with a previous complete set (copied from ``previous[command]``)
+    and a folder in place of ``block`` when the case asks."""
+    import shutil
+
+    out = output_dir(case, tmp)
+    if case.options.get("previous"):
+        assert previous is not None, "previous sets are needed"
+        if not out.exists():
+            shutil.copytree(previous[case.command], out)
+        block = case.options.get("block")
+        if block and (out / block).is_file():
+            (out / block).unlink()
+            (out / block).mkdir()
+    return out
+
+
+def snapshot(folder: Path) -> dict[str, bytes | None]:
+    """Every entry under ``folder``: file bytes, or None for a folder."""
+    if not folder.is_dir():
+        return {}
+    return {str(p.relative_to(folder)): (p.read_bytes() if p.is_file() else None) for p in sorted(folder.rglob("*"))}
+
+
+def good_sets(tmp: Path) -> dict[str, Path]:
+    """A complete output set of each command on the good scene (for the ``previous`` cases)."""
+    from bimnav.cli import main
+
+    model = GOOD_SCENE(tmp)
+    sets = {}
+    for command, extra in (("plan", [f"--start={START[0]},{START[1]}", f"--goal={GOAL[0]},{GOAL[1]}",
+                                     "--robot-radius", "0.2", "--reproducible"]),
+                           ("export", []), ("floorplan", [])):
+        out = tmp / f"good-{command}"
+        assert main([command, str(model), "--out", str(out), "--quiet", *extra]) == 0
+        sets[command] = out
+    return sets
+
+
 def library_config(case: Case, tmp: Path) -> bimnav.MissionConfig:
     """The :class:`bimnav.MissionConfig` the CLI builds for this case."""
     o = case.options
+    if "config" in o:
+        return bimnav.MissionConfig.from_file(o["config"](tmp))
     floor = {k2: o[k1] for k1, k2 in (("storey", "storey"), ("resolution", "resolution_m"), ("door", "doors"))
              if k1 in o}
     robot = {k2: o[k1] for k1, k2 in (("robot_height", "height_m"), ("floor_clearance", "floor_clearance_m"),
@@ -335,8 +585,20 @@ def library_config(case: Case, tmp: Path) -> bimnav.MissionConfig:
         danger["assessor"] = o["assessor"]
     if "overrides" in o:
         danger["overrides"] = o["overrides"](tmp)
+    if "context_file" in o:
+        from bimnav._readers import MAX_CONTEXT_BYTES, read_text
+
+        danger["context"] = read_text(o["context_file"](tmp), "the context file", MAX_CONTEXT_BYTES,
+                                      "MAX_CONTEXT_BYTES")
+    top: dict[str, Any] = {}
+    if "planner" in o:
+        top["planners"] = (o["planner"],)
+    if case.command == "compare":
+        from bimnav.mission import COMPARE_PLANNERS
+
+        top["planners"] = tuple(COMPARE_PLANNERS)
     return bimnav.MissionConfig(floor=floor, robot=robot, danger=danger, fields=o.get("field", {}),
-                                outputs={"reproducible": True})
+                                outputs={"reproducible": True}, **top)
 
 
 def run_library(case: Case, tmp: Path) -> Any:
@@ -355,8 +617,14 @@ def run_library(case: Case, tmp: Path) -> Any:
     if case.command == "export":
         floor = bimnav.prepare_floor(model, config)
         return export_floor(out, floor.grid, floor.danger_of, config.fields, floor.danger_rows)
+    if case.command == "floorplan":
+        from bimnav.cli.floorplan import write_floorplan
+        from bimnav.mission import cut_floor, load_model
+
+        scene = load_model(model, config)
+        return write_floorplan(out, scene, cut_floor(scene, config), "floor plan")
     result = bimnav.run_mission(model, config, start=o.get("start", START), goal=o.get("goal", GOAL))
-    return write_outputs(out, result)
+    return write_outputs(out, result, field_figures=case.command == "compare")
 
 
 def cli_argv(case: Case, tmp: Path) -> list[str]:
@@ -364,10 +632,13 @@ def cli_argv(case: Case, tmp: Path) -> list[str]:
     o = case.options
     model = case.model(tmp)
     argv = [case.command, str(model), "--out", str(output_dir(case, tmp)), "--quiet"]
-    if case.command == "plan":
+    if case.command in ("plan", "compare"):
         start, goal = o.get("start", START), o.get("goal", GOAL)
-        argv += [f"--start={start[0]},{start[1]}", f"--goal={goal[0]},{goal[1]}",
-                 "--robot-radius", str(o.get("robot_radius", 0.2))]
+        argv += [f"--start={start[0]},{start[1]}", f"--goal={goal[0]},{goal[1]}"]
+        if "config" not in o:
+            argv += ["--robot-radius", str(o.get("robot_radius", 0.2))]
+    if "planner" in o:
+        argv += ["--planner", o["planner"]]
     if "min_speed_percent" in o:
         argv += ["--min-speed-percent", str(o["min_speed_percent"])]
     flags = {"storey": "--storey", "resolution": "--resolution", "robot_height": "--robot-height",
@@ -385,4 +656,8 @@ def cli_argv(case: Case, tmp: Path) -> list[str]:
         argv += ["--assessor", o["assessor"]]
     if "overrides" in o:
         argv += ["--overrides", str(o["overrides"](tmp))]
+    if "context_file" in o:
+        argv += ["--context-file", str(o["context_file"](tmp))]
+    if "config" in o:
+        argv += ["--config", str(o["config"](tmp))]
     return argv

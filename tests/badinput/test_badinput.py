@@ -6,7 +6,7 @@ from __future__ import annotations
 import warnings
 
 import pytest
-from badinput_corpus import CASES, Case, cli_argv, output_dir, run_library
+from badinput_corpus import CASES, HOSTILE, Case, cli_argv, good_sets, run_library, setup_out, snapshot
 
 from bimnav.cli import main
 from bimnav.errors import BimnavError
@@ -15,23 +15,44 @@ IDS = [c.id for c in CASES]
 
 
 def test_the_corpus_is_big_and_unique():
-    assert len(CASES) >= 40
+    assert len(CASES) >= 40 + 60
+    assert len(HOSTILE) >= 60
     assert len(set(IDS)) == len(IDS)
 
 
-def leftovers(case: Case, tmp_path) -> list[str]:
-    """Files a failed run must not leave: a report.json, temporary *.part files, new files in the out folder."""
+@pytest.fixture(scope="session")
+def previous_sets(tmp_path_factory):
+    """Complete output sets of plan, export and floorplan, for the cases that start from one."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return good_sets(tmp_path_factory.mktemp("good-sets"))
+
+
+def leftovers(tmp_path, out, before: dict) -> list[str]:
+    """What a failed run must not leave: *.part files, staging folders, a new report.json, and any
+    change in the output folder (it must hold exactly what it held before: nothing new, or the
+    previous complete set)."""
     bad = [str(p) for p in tmp_path.rglob("*.part")]
-    bad += [str(p) for p in tmp_path.rglob("report.json") if p.is_file()]
-    out = output_dir(case, tmp_path) if "out" not in case.options else None
-    if out is not None and out.is_dir():
-        bad += [str(p) for p in out.rglob("*") if p.is_file()]
+    bad += [str(p) for p in tmp_path.rglob("*.bimnav-staging.*")]
+    bad += [str(p) for p in tmp_path.rglob("report.json")
+            if p.is_file() and not (p.parent == out and "report.json" in before)]
+    after = snapshot(out)
+    if after != before:
+        changed = sorted(k for k in set(after) | set(before) if after.get(k, b"?") != before.get(k, b"?"))
+        bad += [f"{out}/{k} changed" for k in changed]
     return bad
 
 
+def _setup(case: Case, tmp_path, request):
+    previous = request.getfixturevalue("previous_sets") if case.options.get("previous") else None
+    out = setup_out(case, tmp_path, previous)
+    return out, snapshot(out)
+
+
 @pytest.mark.parametrize("case", CASES, ids=IDS)
-def test_library_raises_the_specific_error(case: Case, tmp_path):
+def test_library_raises_the_specific_error(case: Case, tmp_path, request):
     expected = case.lib_exc or case.exc
+    out, before = _setup(case, tmp_path, request)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         with pytest.raises(Exception) as info:
@@ -41,22 +62,23 @@ def test_library_raises_the_specific_error(case: Case, tmp_path):
     if isinstance(err, BimnavError):
         assert case.fragment.lower() in str(err).lower(), f"{case.id}: {err}"
         assert "\n" not in str(err)
-    assert leftovers(case, tmp_path) == []
+    assert leftovers(tmp_path, out, before) == []
 
 
 @pytest.mark.parametrize("case", CASES, ids=IDS)
-def test_cli_says_one_line_and_exits_2(case: Case, tmp_path, capsys):
+def test_cli_says_one_line_and_exits_2(case: Case, tmp_path, capsys, request):
+    out, before = _setup(case, tmp_path, request)
     argv = cli_argv(case, tmp_path)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         code = main(argv)
-    out, err = capsys.readouterr()
+    _, err = capsys.readouterr()
     assert "Traceback" not in err
     lines = err.strip().splitlines()
     assert code == 2, f"{case.id}: exit {code}, stderr {err!r}"
     assert len(lines) == 1 and lines[0].startswith("bimnav: error:"), f"{case.id}: {err!r}"
     assert case.fragment.lower() in lines[0].lower(), f"{case.id}: {lines[0]}"
-    assert leftovers(case, tmp_path) == []
+    assert leftovers(tmp_path, out, before) == []
 
 
 def test_samplehouse4_in_millimetres_plans_in_metres(shared_ifc, tmp_path, capsys):
