@@ -6,7 +6,16 @@ from __future__ import annotations
 import warnings
 
 import pytest
-from badinput_corpus import CASES, HOSTILE, Case, cli_argv, good_sets, run_library, setup_out, snapshot
+from badinput_corpus import (
+    CASES,
+    HOSTILE,
+    Case,
+    cli_argv,
+    good_sets,
+    run_library,
+    setup_out,
+    snapshot,
+)
 
 from bimnav.cli import main
 from bimnav.errors import BimnavError
