@@ -113,7 +113,7 @@ def test_bad_entry_warns_once_is_deleted_and_rebuilt(kind, how, model, tmp_path,
 def test_no_cache_replaces_a_bad_entry_without_reading_it(kind, model, tmp_path, monkeypatch):
     monkeypatch.setenv("BIMNAV_CACHE_DIR", str(tmp_path / "cache"))
     clean, _ = floor_walkable(model)
-    entry = sorted((tmp_path / "cache" / kind).glob("*.npz"))[0]
+    entry = min((tmp_path / "cache" / kind).glob("*.npz"))
     truncate(entry)
     fresh, warned = floor_walkable(model, cache=False)
     assert warned == [] and (fresh == clean).all()  # never read ...
@@ -166,21 +166,21 @@ def test_real_numba_cache_damage_warns_once_and_plans(how, tmp_path):
     cache = tmp_path / "numba"
     shutil.copytree(kernels[0].parent, cache / kernels[0].parent.name)
     assert check_numba_cache(str(cache)) == []  # the copy is good, and noted as such
-    nbi = sorted(cache.rglob("_astar_kernel.astar_run-*.nbi"))[0]
+    nbi = min(cache.rglob("_astar_kernel.astar_run-*.nbi"))
     if how == "truncated-nbi":
         truncate(nbi)
     else:
-        bitflip(sorted(cache.rglob("_astar_kernel.astar_run-*.nbc"))[0])
+        bitflip(min(cache.rglob("_astar_kernel.astar_run-*.nbc")))
     env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "BIMNAV_CACHE_DIR": str(tmp_path / "c")}
     args = [sys.executable, "-m", "bimnav.cli", "plan", str(example_path("corridor.json")),
             "--start=0.8,1.25", "--goal=8.75,8.3", "--planner", "astar", "--quiet", "--no-figures",
             "--out", str(tmp_path / "out")]
-    first = subprocess.run(args, env=env, capture_output=True, text=True, timeout=300)
+    first = subprocess.run(args, env=env, capture_output=True, text=True, timeout=300, check=False)
     assert first.returncode == 0, first.stderr
     warned = [line for line in first.stderr.splitlines() if line.startswith("bimnav: warning:")]
     assert len(warned) == 1 and "numba cache" in warned[0], first.stderr
     assert "Traceback" not in first.stderr
-    second = subprocess.run(args, env=env, capture_output=True, text=True, timeout=300)
+    second = subprocess.run(args, env=env, capture_output=True, text=True, timeout=300, check=False)
     assert second.returncode == 0 and "warning" not in second.stderr, second.stderr
 
 

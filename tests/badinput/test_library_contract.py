@@ -48,10 +48,10 @@ def test_unknown_load_options_raise_for_every_reader(kind, option, tmp_path):
 ])
 def test_shared_settings_are_frozen(statement):
     g = Grid(0.1, (0.0, 0.0), np.ones((20, 40), bool), np.full((20, 40), -1))
-    plan = bimnav.plan(g, (0.5, 1.0), (3.5, 1.0), planner="mha", robot_radius=0.0)
-    config = bimnav.MissionConfig()
+    names = {"plan": bimnav.plan(g, (0.5, 1.0), (3.5, 1.0), planner="mha", robot_radius=0.0),
+             "config": bimnav.MissionConfig()}
     with pytest.raises(InputError, match="frozen"):
-        exec(statement)
+        exec(statement, {}, names)  # noqa: S102 - the statements are the test's own
     again = bimnav.plan(g, (0.5, 1.0), (3.5, 1.0), planner="mha", robot_radius=0.0)
     assert again.fields.params.k_rep == bimnav.FieldParams().k_rep == 1.0
 
@@ -111,7 +111,7 @@ def test_families_do_not_depend_on_the_hash_seed(tmp_path):
         env = {**os.environ, "PYTHONHASHSEED": seed, "BIMNAV_CACHE_DIR": str(tmp_path / f"c{seed}"),
                "PYTHONPATH": os.pathsep.join(sys.path)}
         done = subprocess.run([sys.executable, "-m", "bimnav.cli", "assess", str(model), "--json"], env=env,
-                              capture_output=True, text=True, timeout=600)
+                              capture_output=True, text=True, timeout=600, check=False)
         assert done.returncode == 0, done.stderr
         outputs.append(done.stdout)
     assert outputs[0] == outputs[1]

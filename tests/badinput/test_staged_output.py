@@ -97,7 +97,7 @@ def test_a_full_disk_leaves_the_previous_set(tmp_path):
     before = snapshot(out)
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
     done = subprocess.run([sys.executable, "-m", "bimnav.cli", *PLAN, "--out", str(out)], env=env,
-                          capture_output=True, text=True, timeout=300, preexec_fn=_limit_file_size)
+                          capture_output=True, text=True, timeout=300, preexec_fn=_limit_file_size, check=False)
     assert done.returncode == 2, done.stderr
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("bimnav: error: cannot write") and "plan.png" in lines[0], lines
