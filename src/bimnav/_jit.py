@@ -49,10 +49,7 @@ def one_line_warnings() -> None:
 
 
 def default_cache_dir() -> str:
-    """The directory bimnav asks numba to cache compiled kernels in (``$BIMNAV_CACHE_DIR/numba`` when set)."""
-    root = os.environ.get("BIMNAV_CACHE_DIR")
-    if root:
-        return os.path.join(os.path.expanduser(root), "numba")
+    """The directory bimnav asks numba to cache compiled kernels in."""
     from platformdirs import user_cache_dir
 
     return os.path.join(user_cache_dir("bimnav", appauthor=False), "numba")

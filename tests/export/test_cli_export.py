@@ -8,6 +8,7 @@ import numpy as np
 from nav2_reference import load_map
 
 import bimnav
+from bimnav._files import MANIFEST, read_manifest
 from bimnav.cli import main
 
 SCENE = {"format": "bimnav-scene", "version": 1,
@@ -33,7 +34,9 @@ def test_export_writes_the_nav2_set_and_uses_the_danger(tmp_path, capsys):
         overrides.write_text(f"Grinder: {danger}\n")
         out = tmp_path / f"out{danger}"
         assert main(["export", str(model), "--out", str(out), "--quiet", "--overrides", str(overrides)]) == 0
-        assert sorted(p.name for p in out.iterdir()) == sorted(NAV2_FILES)
+        # plus the hidden manifest of the set (docs/reliability.md)
+        assert sorted(p.name for p in out.iterdir() if p.name != MANIFEST) == sorted(NAV2_FILES)
+        assert sorted(read_manifest(out)) == sorted(NAV2_FILES)
         masks[danger] = load_map(out / "danger_mask.yaml")[1]
         feature = json.loads((out / "objects.geojson").read_text())["features"][0]
         assert feature["properties"]["family"] == "Grinder" and feature["properties"]["danger"] == danger

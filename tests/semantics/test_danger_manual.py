@@ -45,7 +45,7 @@ def test_bad_values_raise_input_error_naming_the_family(tmp_path, text, fragment
 
 
 def test_missing_file_is_input_error(tmp_path):
-    with pytest.raises(InputError, match="Cannot read"):
+    with pytest.raises(InputError, match="(?i)cannot read"):
         load_manual(tmp_path / "nope.yaml")
 
 
