@@ -269,7 +269,7 @@ def staged_output(out_dir: str | Path, last: tuple[str, ...] = ("report.json",))
     """
     import shutil
 
-    out = Path(os.path.abspath(out_dir))
+    out = Path(os.path.realpath(out_dir))  # a symlinked --out: the set goes where it points
     if out.exists() and not out.is_dir():
         raise OutputError(f"output folder {out} is not a folder", "choose another --out")
     try:

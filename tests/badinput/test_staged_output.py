@@ -50,6 +50,17 @@ def test_file_by_file_when_the_folder_holds_the_users_folders(tmp_path):
     assert not (out / "plan.png").exists() and (out / "report.json").is_file()
 
 
+def test_a_symlinked_out_stays_a_symlink(tmp_path):
+    real = tmp_path / "real"
+    real.mkdir()
+    link = tmp_path / "link"
+    link.symlink_to(real)
+    assert plan(link) == 0
+    assert plan(link, "--no-figures") == 0
+    assert link.is_symlink() and (real / "report.json").is_file() and not (real / "plan.png").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link", "real"]
+
+
 def test_the_next_run_cleans_stale_staging_and_part_files(tmp_path):
     out = tmp_path / "out"
     dead = tmp_path / f".out.bimnav-staging.{2**22 + 7}.abc"  # no such process
