@@ -244,8 +244,8 @@ def test_second_floor_plan_reuses_the_cut_footprints(shared_ifc, tmp_path, monke
     assert len(calls) > cut
     uncached = load_ifc(shared_ifc["3rooms"], progress=False, cache=False)
     before = len(calls)
-    np.testing.assert_array_equal(floorplan(uncached).walkable, first.walkable)
-    assert len(calls) > before  # cache=False is honoured by the floor plan too
+    np.testing.assert_array_equal(floorplan(uncached, cache=False).walkable, first.walkable)
+    assert len(calls) > before  # cache=False is an explicit argument of the floor plan too
 
 
 def test_unsupported_storey_with_nothing_to_walk_on(scenes):
@@ -272,7 +272,7 @@ def test_cli_floorplan_writes_picture_grid_and_objects(shared_ifc, tmp_path, cap
     assert all(keys <= set(row) for row in table)
     states = {row["name"]: row["state"] for row in table if row["role"] == "door"}
     assert states["Doors_IntSgl:810x2110mm:285996"] == "closed" and list(states.values()).count("open") == 2
-    assert not list(out.glob("*.part")) and not list(out.glob(".*"))
+    assert not list(out.glob("*.part")) and [p.name for p in out.glob(".*")] == [".bimnav-files.json"]
 
 
 def test_cli_storeys_json(shared_ifc, capsys):

@@ -172,11 +172,12 @@ def test_geometry_cache_skips_tessellation(shared_ifc, tmp_path, monkeypatch):
     third = load(shared_ifc["3rooms"], progress=False)
     assert calls == [1, 1] and not third.metadata["geometry_cached"]
     assert len(third.objects) == len(first.objects)
-    # cache=False neither reads nor writes
+    # cache=False never reads an entry, but replaces it (issue 12: --no-cache replaces, never reads)
     for p in (tmp_path / "ifc").glob("*.npz"):
-        p.unlink()
+        p.write_bytes(b"damaged")
     load(shared_ifc["3rooms"], progress=False, cache=False)
-    assert calls == [1, 1, 1] and not list((tmp_path / "ifc").glob("*.npz"))
+    assert calls == [1, 1, 1]
+    assert [p.read_bytes()[:7] for p in (tmp_path / "ifc").glob("*.npz")] == [b"BIMNAVC"]
 
 
 def test_progress_messages_go_to_the_callable(shared_ifc, tmp_path, monkeypatch):
