@@ -98,12 +98,12 @@ def _sigterm_raises():
 
 def main(argv: list[str] | None = None) -> int:
     """Run one command; SIGTERM and Ctrl-C are clean aborts (exit 143 / 130, no output left half-done)."""
-    with _sigterm_raises():
-        try:
+    try:  # outside the handler's context too: a SIGTERM right as it is installed is caught as well
+        with _sigterm_raises():
             return _main(argv)
-        except Terminated:
-            print("bimnav: terminated", file=sys.stderr)
-            return 143
+    except Terminated:
+        print("bimnav: terminated", file=sys.stderr)
+        return 143
 
 
 def _main(argv: list[str] | None) -> int:
