@@ -32,7 +32,8 @@ def ratios(plan_: Plan, baseline: Plan) -> dict[str, float]:
         "length_ratio": float(m["path_length_m"] / b["path_length_m"]) if b["path_length_m"] else float(np.nan),
         "ado_ratio": float(m["ado_m"] / b["ado_m"]) if b["ado_m"] else float(np.nan),
         "min_clearance_gain_m": float(m["min_clearance_m"] - b["min_clearance_m"]),
-        "exposure_ratio": float(m["exposure"] / b["exposure"]) if b.get("exposure") else float(np.nan),
+        "exposure_ratio": (float(m["exposure"] / b["exposure"]) if b.get("exposure")
+                           else 1.0 if m.get("exposure") == 0 else float(np.nan)),  # 0/0: no danger met by either
         "hazard_clearance_gain_m": (float(m["hazard_clearance_m"] - b["hazard_clearance_m"])
                                     if m.get("hazard_clearance_m") is not None
                                     and b.get("hazard_clearance_m") is not None else float(np.nan)),

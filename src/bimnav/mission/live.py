@@ -415,7 +415,7 @@ class LiveMap:
     @property
     def band(self) -> Band:
         r = self.config.robot
-        return Band(height=r.height_m, clearance=r.floor_clearance_m)
+        return Band(height=r.height_m, clearance=r.floor_clearance_m, step_height=r.step_height_m)
 
     def _scene(self, objects: list[SceneObject]) -> Scene:
         return dataclasses.replace(self.base_scene, objects=objects)
@@ -434,7 +434,8 @@ class LiveMap:
             blocking, open_doors, windows = {}, {}, {}
         else:
             layers = floor_layers(scene, storey=cfg.floor.storey, resolution=cfg.floor.resolution_m, band=self.band,
-                                  door_states=door_states or None, margin=MARGIN_M, max_cells=self.max_cells)
+                                  door_states=door_states or None, margin=MARGIN_M, max_cells=self.max_cells,
+                                  cache=cfg.floor.cache)
             self._layers = layers
             grid, floor = layers_grid(layers, scene)
             blocking = {o.id: g for o, g in layers.blocking}
@@ -732,7 +733,7 @@ class _Work:
             if geom is not None and not shapely.is_empty(geom):
                 self.open_doors[i] = geom
         else:
-            geom = band_cut(obj, layers.z_lo, layers.z_hi, self.live.base_scene.metadata.get("cache", True))
+            geom = band_cut(obj, layers.z_lo, layers.z_hi, self.live.config.floor.cache)
             if geom is not None:
                 self.blocking[i] = geom
         if geom is not None and (w := self._window(geom)) is not None:
