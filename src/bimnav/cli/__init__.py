@@ -14,7 +14,7 @@ import sys
 
 from ..errors import BimnavError
 
-COMMANDS = ("demo", "plan", "compare", "assess", "storeys", "floorplan", "evaluate", "export")
+COMMANDS = ("demo", "plan", "compare", "assess", "storeys", "floorplan", "evaluate", "export", "batch")
 
 
 POINT_OPTIONS = ("--start", "--goal")

@@ -92,6 +92,33 @@ def add_mission_options(p: argparse.ArgumentParser, required: bool = True) -> No
     add_robot_option(g)
 
 
+def parse_lift(text: str) -> tuple[str, str]:
+    """``NAME=on|off`` -> (name, state)."""
+    name, sep, state = text.rpartition("=")
+    if not sep or state.lower() not in ("on", "off") or not name:
+        raise argparse.ArgumentTypeError(f"expected NAME=on or NAME=off, got {text!r}")
+    return name, state.lower()
+
+
+def add_route_options(p: argparse.ArgumentParser) -> None:
+    """``--start-storey``/``--goal-storey`` and the transition settings of routes across storeys."""
+    r = DEFAULTS.route
+    g = p.add_argument_group("across storeys (docs/multistorey.md)")
+    g.add_argument("--start-storey", metavar="NAME", default=None,
+                   help="storey of --start (name or elevation); with --goal-storey on another storey the "
+                        "route goes through lifts, ramps (and stairs with --stairs)")
+    g.add_argument("--goal-storey", metavar="NAME", default=None, help="storey of --goal")
+    setting(g, "--lift", action="append", type=parse_lift, metavar="NAME=on|off", section="route", name="lifts",
+            help="lift state by name, GlobalId or family ('*' for all); repeatable")
+    setting(g, "--lift-cost", type=float, section="route", name="lift_cost_m",
+            help=f"a lift ride in metres-equivalent: waiting + travel (default {r.lift_cost_m}, plus "
+                 f"{r.lift_per_storey_m} per storey)")
+    setting(g, "--max-ramp-slope", type=float, section="route", name="max_ramp_slope",
+            help=f"steepest ramp the robot drives, rise/run (default {r.max_ramp_slope:.4f} = 1:12)")
+    setting(g, "--stairs", action="store_const", const=True, section="route", name="stairs",
+            help="the robot climbs stairs: stairs join storeys too")
+
+
 def add_robot_option(g: Any) -> None:
     setting(g, "--robot-radius", type=float, section="robot", name="radius_m",
             help=f"robot radius in metres (default {DEFAULTS.robot.radius_m})")
@@ -169,7 +196,7 @@ def mission_config(args: argparse.Namespace, **top: Any) -> MissionConfig:
         value = getattr(args, dest)
         if name == "context_file":
             section, name, value = "danger", "context", read_context_file(value)
-        if name in ("doors", "exports"):
+        if name in ("doors", "exports", "lifts"):
             value = tuple(value)
         if section is None:
             values[name] = value

@@ -34,6 +34,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default=None, help="write evaluation.json, evaluation.txt and evaluation.png here")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     add_model_options(p)
+    from .batch import add_scheduler_options
+
+    add_scheduler_options(p, default="serial")
     add_planner_options(p)
     add_assessor_options(p)
     p.set_defaults(func=run)
@@ -44,11 +47,18 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("--missions must be between 1 and 10000")
     say = progress_printer(args.quiet)
     config = mission_config(args, planners=parse_planners(args.planners))
-    floor = prepare(args, config, say)
-    grid = floor.grid
-    ev = evaluate(floor, missions=args.missions, seed=args.seed, progress=say)
+    if args.scheduler == "serial":
+        floor = prepare(args, config, say)
+        storey = floor.grid.storey
+        ev = evaluate(floor, missions=args.missions, seed=args.seed, progress=say)
+    else:
+        from ..batch import evaluate_on
+
+        say(f"planning {args.missions} missions on {args.scheduler}")
+        ev, storey = evaluate_on(args.model, config, missions=args.missions, seed=args.seed,
+                                 scheduler=args.scheduler, workers=args.workers)
     doc = ev.as_dict()
-    doc.update({"model": str(args.model), "storey": grid.storey, "seed": args.seed,
+    doc.update({"model": str(args.model), "storey": storey, "seed": args.seed,
                 "robot_radius_m": config.robot.radius_m})
     table = evaluation_table(ev)
     if args.out:
@@ -61,6 +71,6 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(doc, indent=2, allow_nan=False))
     else:
-        print(f"{args.model} — storey {grid.storey!r}, {args.missions} missions, seed {args.seed}")
+        print(f"{args.model} — storey {storey!r}, {args.missions} missions, seed {args.seed}")
         print(table)
     return 0

@@ -3,12 +3,21 @@
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
 from ..mission import PLANNERS, plan_floor
 from ..mission.run import MissionResult
 from ..report.write import write_outputs
-from .common import (add_mission_options, add_model_options, add_output_options, add_planner_options,
-                     mission_config, progress_printer)
+from .common import (
+    add_mission_options,
+    add_model_options,
+    add_output_options,
+    add_planner_options,
+    add_route_options,
+    mission_config,
+    progress_printer,
+)
 from .mission import prepare
 
 
@@ -24,6 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default="bimnav-out/plan", help="output folder (default bimnav-out/plan)")
     p.add_argument("--json", action="store_true", help="print report.json to stdout instead of a summary")
     add_mission_options(p)
+    add_route_options(p)
     add_model_options(p)
     add_output_options(p, exports=True)
     add_planner_options(p)
@@ -34,6 +44,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     say = progress_printer(args.quiet)
     config = mission_config(args, planners=(args.planner,))
+    if across_storeys(args):
+        return run_across(args, config, say)
+    if args.start_storey is not None:
+        config = config.with_(floor={"storey": args.start_storey})
     floor = prepare(args, config, say)
     result = MissionResult(config=config, floor=floor, start=args.start, goal=args.goal,
                            plans=plan_floor(floor, args.start, args.goal, config, say))
@@ -46,4 +60,33 @@ def run(args: argparse.Namespace) -> int:
     print(f"{chosen.label}: {m['path_length_m']:.2f} m, ADO {m['ado_m']:.2f} m, min clearance "
           f"{m['min_clearance_m']:.2f} m, {m['expansions']} expansions, bound {m['bound']:.2f}, {m['time_s']:.3f} s")
     print("wrote " + ", ".join(str(p) for p in files.values()))
+    return 0
+
+
+def across_storeys(args: argparse.Namespace) -> bool:
+    """Whether the mission is a route across storeys (start and goal storeys given and different)."""
+    s, g = getattr(args, "start_storey", None), getattr(args, "goal_storey", None)
+    return (s is not None or g is not None) and s != g
+
+
+def run_across(args: argparse.Namespace, config, say) -> int:
+    """A route across storeys: legs, transitions; report.json, path.json, plan.png, Nav2 per storey."""
+    from ..mission.route import run_route
+    from ..report.write import write_route_outputs
+
+    route = run_route(args.model, config, start=(*args.start, args.start_storey),
+                      goal=(*args.goal, args.goal_storey), progress=None if args.quiet else say)
+    for note in route.notes:
+        print(f"bimnav: note: {note}", file=sys.stderr)
+    files = write_route_outputs(args.out, route)
+    if args.json:
+        print(files["report"].read_text(encoding="utf-8"), end="")
+        return 0
+    for leg in route.legs:
+        m = leg.chosen.metrics
+        print(f"{leg.storey}: {leg.chosen.label} {m['path_length_m']:.2f} m, min clearance {m['min_clearance_m']:.2f} m")
+    for r in route.rides:
+        print(f"  {r['kind']} {r['name']!r}: {r['from_storey']} -> {r['to_storey']} (cost {r['cost_m']:.1f} m)")
+    print(f"route: {route.path_length_m:.2f} m walked, cost {route.cost_m:.2f} m-equivalent")
+    print("wrote " + ", ".join(str(p) for p in files.values() if p.parent == Path(args.out)))
     return 0

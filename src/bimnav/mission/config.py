@@ -103,6 +103,38 @@ class OutputConfig(Settings):
     reproducible: bool = Field(False, description="write timings as 0 so repeated runs are byte-identical")
 
 
+class RouteConfig(Settings):
+    """Routes across storeys: which transitions the robot may take and what each costs.
+
+    A lift ride costs ``lift_cost_m`` metres-equivalent (waiting for the car plus the ride:
+    the default 20 m is about 15 s of waiting and 5 s of travel at 1 m/s) plus
+    ``lift_per_storey_m`` for each storey it passes. A ramp or a stair costs its walked length
+    (along the slope) times ``ramp_factor`` / ``stair_factor``. See docs/multistorey.md.
+    """
+
+    lift_cost_m: float = Field(20.0, ge=0, le=1e5, description="lift cost, metres-equivalent per ride")
+    lift_per_storey_m: float = Field(3.0, ge=0, le=1e4, description="lift cost per storey travelled, metres-equivalent")
+    lifts: tuple[tuple[str, Literal["on", "off"]], ...] = Field(
+        (), description="lift states by name, GlobalId or family ('*' for all), in order")
+    max_ramp_slope: float = Field(1 / 12, gt=0, le=1.0, description="steepest ramp the robot drives, rise/run")
+    ramp_factor: float = Field(1.0, ge=1.0, le=100.0, description="a metre of ramp counts this many metres")
+    stairs: bool = Field(False, description="the robot climbs stairs (IfcStair/IfcStairFlight join storeys)")
+    stair_factor: float = Field(3.0, ge=1.0, le=100.0, description="a metre of stair counts this many metres")
+    landing_reach_m: float = Field(1.0, gt=0, le=10.0,
+                                   description="farthest a landing cell may lie from its lift, ramp or stair end, m")
+
+    @field_validator("lifts", mode="before")
+    @classmethod
+    def _lifts(cls, v: Any) -> Any:
+        if isinstance(v, Mapping):
+            return tuple((str(k), str(s).lower()) for k, s in v.items())
+        return v
+
+    @property
+    def lift_states(self) -> dict[str, str]:
+        return dict(self.lifts)
+
+
 class MissionConfig(Settings):
     """Every setting of a mission, frozen.
 
@@ -130,6 +162,7 @@ class MissionConfig(Settings):
     planners: tuple[str, ...] = Field(("mha",), min_length=1, description="planner keys, in order")
     baseline: str | None = Field(BASELINE, description="planner every other is compared against (None: none)")
     outputs: OutputConfig = OutputConfig()
+    route: RouteConfig = RouteConfig()
 
     @field_validator("planners", "baseline")
     @classmethod
@@ -169,7 +202,7 @@ class MissionConfig(Settings):
         """Read a YAML (``.yaml``/``.yml``) or TOML (``.toml``) config file.
 
         The file holds the sections of this class (``robot:``, ``floor:``, ``danger:``,
-        ``fields:``, ``search:``, ``planners:``, ``baseline:``, ``outputs:``); anything else
+        ``fields:``, ``search:``, ``planners:``, ``baseline:``, ``outputs:``, ``route:``); anything else
         is an :class:`InputError`.
         """
         p = Path(path)

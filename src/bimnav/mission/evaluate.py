@@ -98,45 +98,44 @@ def _distribution(values: Sequence[float]) -> dict[str, float | None]:
 DEFAULT_EVALUATED: tuple[str, ...] = ("mha_smoothed", "mha", "cost")
 
 
-def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: MissionConfig | None = None,
-             progress: Callable[[str], None] | None = None) -> Evaluation:
-    """Plan ``missions`` seeded random missions with the baseline and each of the config's planners.
-
-    Missions join walkable points in different spaces of the floor (:func:`region_masks`).
-
-    Returns
-    -------
-    Evaluation
-        ``planners[key]`` has ``length_ratio`` and ``ado_ratio`` (each ``median``, ``p10``,
-        ``p90`` over the missions), ``min_clearance_gain_m`` and ``time_s``.
-    """
-    config = config or floor.config
-    if config.baseline is None:
-        config = config.with_(baseline=BASELINE)
+def evaluation_missions(floor: Floor, missions: int, seed: int) -> list[dict[str, Any]]:
+    """The seeded random missions :func:`evaluate` plans on a floor (``start``, ``goal``, ``from``, ``to``)."""
     spaces = [o for o in floor.scene.on_storey(floor.grid.storey) if o.role == "space"]
     regions = region_masks(floor.grid, spaces, floor.traversable)
-    chosen = sample_missions(floor.grid, regions, floor.traversable, missions, seed)
-    keys = config.planner_keys
-    rows: list[dict[str, Any]] = []
-    failures: list[dict[str, Any]] = []
-    for k, m in enumerate(chosen):
-        if progress:
-            progress(f"mission {k + 1}/{len(chosen)}: {m['from']} -> {m['to']}")
-        t0 = time.perf_counter()
-        try:
-            plans = plan_floor(floor, (m["start"][0], m["start"][1]), (m["goal"][0], m["goal"][1]), config)
-        except BimnavError as exc:
-            failures.append({**m, "error": str(exc)})
-            continue
-        row = {**m, "time_s": round(time.perf_counter() - t0, 4), "results": {}}
-        for p in plans:
-            row["results"][p.planner] = {"path_length_m": round(p.metrics["path_length_m"], 4),
-                                         "ado_m": round(p.metrics["ado_m"], 4),
-                                         "min_clearance_m": round(p.metrics["min_clearance_m"], 4),
-                                         "time_s": round(p.metrics["time_s"], 4),
-                                         **({k2: round(v2, 4) for k2, v2 in ratios(p, plans[0]).items()}
-                                            if p is not plans[0] else {})}
-        rows.append(row)
+    return sample_missions(floor.grid, regions, floor.traversable, missions, seed)
+
+
+def evaluation_config(floor: Floor, config: MissionConfig | None = None) -> MissionConfig:
+    """The config :func:`evaluate` plans with: the floor's (or ``config``), with a baseline."""
+    config = config or floor.config
+    return config.with_(baseline=BASELINE) if config.baseline is None else config
+
+
+def mission_record(floor: Floor, mission: dict[str, Any], config: MissionConfig) -> tuple[dict[str, Any], bool]:
+    """Plan one mission of :func:`evaluation_missions`; returns (row, planned).
+
+    ``row`` is an :attr:`Evaluation.missions` row (``results`` per planner, ratios against the
+    first) when ``planned``, else an :attr:`Evaluation.failures` row (with ``error``).
+    """
+    t0 = time.perf_counter()
+    try:
+        plans = plan_floor(floor, (mission["start"][0], mission["start"][1]),
+                           (mission["goal"][0], mission["goal"][1]), config)
+    except BimnavError as exc:
+        return {**mission, "error": str(exc)}, False
+    row = {**mission, "time_s": round(time.perf_counter() - t0, 4), "results": {}}
+    for p in plans:
+        row["results"][p.planner] = {"path_length_m": round(p.metrics["path_length_m"], 4),
+                                     "ado_m": round(p.metrics["ado_m"], 4),
+                                     "min_clearance_m": round(p.metrics["min_clearance_m"], 4),
+                                     "time_s": round(p.metrics["time_s"], 4),
+                                     **({k2: round(v2, 4) for k2, v2 in ratios(p, plans[0]).items()}
+                                        if p is not plans[0] else {})}
+    return row, True
+
+
+def summarize(rows: list[dict[str, Any]], failures: list[dict[str, Any]], keys: Sequence[str]) -> Evaluation:
+    """The :class:`Evaluation` of planned ``rows`` and ``failures`` for planners ``keys`` (baseline first)."""
     summary: dict[str, dict[str, Any]] = {}
     for key in keys[1:]:
         rs = [r["results"][key] for r in rows]
@@ -152,6 +151,32 @@ def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: Mission
                                 "time_s": _distribution([r["results"][keys[0]]["time_s"] for r in rows])})
 
 
+def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: MissionConfig | None = None,
+             progress: Callable[[str], None] | None = None) -> Evaluation:
+    """Plan ``missions`` seeded random missions with the baseline and each of the config's planners.
+
+    Missions join walkable points in different spaces of the floor (:func:`region_masks`).
+    This is the serial, in-process run; :func:`bimnav.batch.evaluate_on` runs the same
+    missions on a Dask cluster and gives the same :class:`Evaluation`.
+
+    Returns
+    -------
+    Evaluation
+        ``planners[key]`` has ``length_ratio`` and ``ado_ratio`` (each ``median``, ``p10``,
+        ``p90`` over the missions), ``min_clearance_gain_m`` and ``time_s``.
+    """
+    config = evaluation_config(floor, config)
+    chosen = evaluation_missions(floor, missions, seed)
+    rows: list[dict[str, Any]] = []
+    failures: list[dict[str, Any]] = []
+    for k, m in enumerate(chosen):
+        if progress:
+            progress(f"mission {k + 1}/{len(chosen)}: {m['from']} -> {m['to']}")
+        row, planned = mission_record(floor, m, config)
+        (rows if planned else failures).append(row)
+    return summarize(rows, failures, config.planner_keys)
+
+
 def evaluation_table(ev: Evaluation) -> str:
     """Plain-text distribution table (median [p10, p90])."""
     def fmt(d):
@@ -159,7 +184,7 @@ def evaluation_table(ev: Evaluation) -> str:
 
     head = f"{'Planner':<24} {'length ratio':>24} {'ADO ratio':>24} {'min-clearance gain (m)':>26}"
     lines = [head, "-" * len(head)]
-    for name, s in ev.planners.items():
+    for s in ev.planners.values():
         lines.append(f"{s['label']:<24} {fmt(s['length_ratio']):>24} {fmt(s['ado_ratio']):>24} "
                      f"{fmt(s['min_clearance_gain_m']):>26}")
     lines.append(f"{len(ev.missions)} missions planned, {len(ev.failures)} failed; values are median [p10, p90] "

@@ -166,7 +166,7 @@ def _check_raster_options(scene: Scene, config: MissionConfig) -> None:
     if scene.raster is None or not given:
         return
     names = {"storey": "storey", "resolution_m": "resolution", "doors": "doors"}
-    raise InputError(f"{scene.name or 'this map'} is already a grid: {', '.join(names[g] for g in sorted(given))} "
+    raise InputError(f"{scene.source or 'this map'} is already a grid: {', '.join(names[g] for g in sorted(given))} "
                      "cannot be set for it", "drop those options for ROS maps (the map's own resolution is used)")
 
 
@@ -205,7 +205,7 @@ def prepare_floor(model: str | Path | Scene, config: MissionConfig | None = None
     families = floor_families(scene, grid)
     say(f"assessing {len(families)} families with the {config.danger.assessor} assessor")
     dangers, warned = assess_families(families, config)
-    name = str(model) if not isinstance(model, Scene) else (scene.name or "scene")
+    name = str(model) if not isinstance(model, Scene) else (scene.source or "scene")
     return Floor(config=config, scene=scene, grid=grid, clearance=clearance, traversable=traversable,
                  families=families, dangers=dangers, warnings=warned, model=name)
 

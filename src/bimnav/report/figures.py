@@ -238,3 +238,25 @@ def evaluation_figure(ev) -> plt.Figure:
     ax.legend(fontsize=8, frameon=False)
     fig.tight_layout()
     return fig
+
+
+def route_figure(panels: Sequence[tuple[str, Grid, Sequence[tuple[str, np.ndarray]], Mapping[int, float],
+                                        Sequence[tuple[str, tuple[float, float]]]]], title: str = "") -> plt.Figure:
+    """One panel per storey of a route: its floor, objects by danger, its legs, its landings.
+
+    ``panels`` holds ``(storey, grid, [(label, waypoints), ...], coefficients, [(landing label, (x, y)), ...])``.
+    """
+    n = max(1, len(panels))
+    fig, axes = plt.subplots(1, n, figsize=(min(20.0, 6.0 * n + 1.0), 5.6), squeeze=False)
+    for ax, (storey, grid, paths, coefficients, landings) in zip(axes[0], panels):
+        draw_objects_by_danger(ax, grid, coefficients)
+        for k, (label, wp) in enumerate(paths):
+            draw_path(ax, wp, label, PATH_COLOURS[k % len(PATH_COLOURS)])
+        for label, (x, y) in landings:
+            ax.plot(x, y, "s", color="#17becf", ms=8, mec="black")
+            ax.annotate(_short(label, 24), (x, y), xytext=(4, 4), textcoords="offset points", fontsize=7)
+        ax.set_title(f"storey {storey}", fontsize=9)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return fig

@@ -11,6 +11,7 @@ import numpy as np
 from .._version import __version__
 from ..grid import Grid
 from ..mission import MissionResult, Plan
+from ..mission.route import RouteResult
 from .explain import explain
 from .figures import field_figure, plan_figure, save
 from .._files import ensure_dir, write_json, write_text
@@ -120,4 +121,131 @@ def _field_figures(out: Path, grid: Grid, plans: Sequence[Plan]) -> dict[str, Pa
     for p in plans:
         f = plan_figure(grid, [(p.label, p.waypoints)], p.coefficients, title=p.label)
         files[f"path_{p.planner}"] = save(f, out / f"path_{p.planner}.png")
+    return files
+
+
+# --- routes across storeys -------------------------------------------------------------------
+
+
+def _slug(text: str) -> str:
+    """A folder name for a storey: letters, digits, ``-`` and ``_``.
+
+    >>> _slug("Upper Floor (2)")
+    'Upper_Floor_2'
+    """
+    import re
+
+    return re.sub(r"[^A-Za-z0-9_-]+", "_", text).strip("_") or "storey"
+
+
+def build_route_report(route: RouteResult) -> dict[str, Any]:
+    """The ``report.json`` of a route: totals at top level, ``legs`` and ``transitions``.
+
+    ``legs`` holds, per walk, its ``storey``, ``elevation_m``, ``planner`` (the chosen one),
+    ``path`` (waypoints, world metres), ``metrics`` (the chosen plan's numbers) and ``results``
+    (every planner's); ``transitions`` the lifts, ramps and stairs ridden, in order, with their
+    cost; ``transitions_considered`` every transition of the model and its state.
+    """
+    reproducible = route.config.outputs.reproducible
+    legs = []
+    for leg in route.legs:
+        chosen = _summary(leg.chosen, reproducible)
+        legs.append({"storey": leg.storey, "elevation_m": leg.elevation_m, "planner": leg.chosen_key,
+                     "start": [round(v, 4) for v in leg.start], "goal": [round(v, 4) for v in leg.goal],
+                     "path": np.round(leg.chosen.waypoints, 4).tolist(),
+                     "metrics": {k: v for k, v in chosen.items() if k not in ("planner", "params")},
+                     "results": [_summary(p, reproducible) for p in leg.plans]})
+    families: dict[str, dict[str, Any]] = {}
+    for leg in route.legs:
+        for row in leg.floor.danger_rows:
+            families.setdefault(row["family"], row)
+    metrics = [leg["metrics"] for leg in legs]
+    return {
+        "bimnav_version": __version__,
+        "model": route.model,
+        "storey": route.start[2],
+        "storeys": route.storeys,
+        "mission": route.mission_info(),
+        "planner": route.config.planners[-1],
+        "route_cost_m": round(route.cost_m, 4),
+        "path_length_m": round(route.path_length_m, 6),
+        "min_clearance_m": min((m["min_clearance_m"] for m in metrics if m.get("min_clearance_m") is not None),
+                               default=None),
+        "time_s": 0.0 if reproducible else round(sum(m.get("time_s") or 0.0 for m in metrics), 6),
+        "legs": legs,
+        "transitions": route.rides,
+        "transitions_considered": [t.as_dict() for t in route.transitions],
+        "notes": route.notes,
+        "families": list(families.values()),
+    }
+
+
+def route_path_document(route: RouteResult) -> dict[str, Any]:
+    """``path.json`` of a route: per-storey waypoints ``[x, y, z]`` with the storey's elevation as z."""
+    legs = []
+    for leg in route.legs:
+        wp = np.round(leg.chosen.waypoints, 4)
+        legs.append({"storey": leg.storey, "elevation_m": leg.elevation_m, "resolution_m": leg.floor.grid.resolution,
+                     "origin": list(leg.floor.grid.origin),
+                     "length_m": round(float(leg.chosen.metrics["path_length_m"]), 6),
+                     "waypoints": [[float(x), float(y), leg.elevation_m] for x, y in wp.tolist()]})
+    return {"frame_id": "map", "planner": route.config.planners[-1], "storeys": route.storeys,
+            "length_m": round(route.path_length_m, 6), "legs": legs, "transitions": route.rides,
+            "waypoints": [p for leg in legs for p in leg["waypoints"]]}
+
+
+def write_route_outputs(out_dir: str | Path, route: RouteResult) -> dict[str, Path]:
+    """Write a route's report.json, path.json, plan.png (one panel per storey) and Nav2 files.
+
+    The Nav2 export (``config.outputs.exports``) writes one folder per storey under
+    ``nav2/<storey>/`` (map, danger mask, the leg's path) and ``nav2/transitions.yaml``, the
+    lift, ramp and stair landings as waypoints (x, y, z, storey).
+    """
+    out = ensure_dir(out_dir)
+    files: dict[str, Path] = {}
+    config = route.config
+    if "nav2" in config.outputs.exports:
+        files.update(_route_nav2(out / "nav2", route))
+    if config.outputs.figures:
+        from .figures import route_figure
+
+        panels = []
+        for storey in route.storeys:
+            legs = [leg for leg in route.legs if leg.storey == storey]
+            grid = legs[0].floor.grid
+            landings = [(f"{r['name']} -> {r['to_storey']}", tuple(r["from"])) for r in route.rides
+                        if r["from_storey"] == storey]
+            landings += [(f"{r['name']} from {r['from_storey']}", tuple(r["to"])) for r in route.rides
+                         if r["to_storey"] == storey]
+            paths = [(f"{leg.chosen.label} ({storey})", leg.chosen.waypoints) for leg in legs]
+            panels.append((storey, grid, paths, legs[0].chosen.coefficients, landings))
+        rides = ", ".join(f"{r['name']} ({r['kind']})" for r in route.rides)
+        files["plan"] = save(route_figure(panels, f"{Path(route.model).name}: {' -> '.join(route.storeys)}"
+                                                  f"{' via ' + rides if rides else ''}"), out / "plan.png")
+    files["path"] = write_json(out / "path.json", route_path_document(route))
+    files["report"] = write_json(out / "report.json", build_route_report(route))
+    return files
+
+
+def _route_nav2(out: Path, route: RouteResult) -> dict[str, Path]:
+    import yaml
+
+    from ..export.mission import export_mission
+
+    files: dict[str, Path] = {}
+    ensure_dir(out)
+    for k, leg in enumerate(route.legs):
+        sub = out / (_slug(leg.storey) + (f"_{k}" if [x.storey for x in route.legs].count(leg.storey) > 1 else ""))
+        for key, path in export_mission(sub, leg.floor.grid, leg.chosen, leg.floor.danger_rows, leg.floor.danger_of,
+                                        route.config.fields).items():
+            files[f"{sub.name}/{key}"] = path
+    points = []
+    for r in route.rides:
+        for end, storey, z in (("from", r["from_storey"], r["from_z"]), ("to", r["to_storey"], r["to_z"])):
+            points.append({"name": f"{r['name']} @ {storey}", "transition": r["name"], "kind": r["kind"],
+                           "storey": storey, "map": _slug(storey),
+                           "x": r[end][0], "y": r[end][1], "z": z})
+    text = "# bimnav route: where the robot boards and leaves each lift, ramp or stair (map frame, metres)\n"
+    files["transitions_yaml"] = write_text(out / "transitions.yaml",
+                                           text + yaml.safe_dump({"waypoints": points}, sort_keys=False))
     return files

@@ -1,0 +1,287 @@
+"""Run mission tasks serially or on Dask, stream their rows to Parquet or JSON Lines, resume.
+
+Schedulers:
+
+``serial``
+    In this process, one task after another (what ``bimnav evaluate`` does by default).
+``local``
+    A ``distributed.LocalCluster`` of worker processes on this machine (one thread each;
+    ``workers`` of them, default: the CPU count), on loopback.
+``tcp://HOST:PORT``
+    An existing Dask scheduler; its workers need bimnav and the model files at the same paths.
+
+Every task goes to Dask with a key derived from its ``task_id`` and ``pure=True``; a worker
+that dies takes its running tasks with it, and the scheduler gives them to another worker
+(Dask's ``allowed-failures``, default 3). Rows arrive as tasks finish and are appended at
+once to a journal (``OUT`` itself for ``.jsonl``, ``OUT.part.jsonl`` next to a ``.parquet``),
+so a killed batch loses nothing it finished; the Parquet file is written from the journal
+(and any rows already in ``OUT``) when the batch ends or is interrupted. A second run reads
+both and skips every task whose rows are already there.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError, OutputError
+from .worker import run_task
+
+#: The columns of every output row, in order (docs/batch.md describes each).
+COLUMNS: tuple[str, ...] = (
+    "task_id", "job", "model", "storey", "mission", "planner", "status", "error",
+    "start_x", "start_y", "goal_x", "goal_y", "path_length_m", "ado_m", "min_clearance_m",
+    "exposure", "hazard_clearance_m", "time_s", "expansions", "from_region", "to_region",
+)
+_FLOATS = ("start_x", "start_y", "goal_x", "goal_y", "path_length_m", "ado_m", "min_clearance_m", "exposure",
+           "hazard_clearance_m", "time_s")
+_INTS = ("job", "mission", "expansions")
+
+
+@dataclass
+class BatchSummary:
+    """What a batch did: tasks in all, skipped (already in the output), run now, rows written."""
+
+    tasks: int
+    skipped: int
+    ran: int
+    rows: int
+    failed_rows: int
+    out: Path
+    elapsed_s: float = 0.0
+    by_status: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def missions_per_s(self) -> float:
+        return self.ran / self.elapsed_s if self.elapsed_s > 0 else math.nan
+
+
+def _is_jsonl(out: Path) -> bool:
+    return out.name.lower().endswith((".jsonl", ".ndjson"))
+
+
+def journal_path(out: Path) -> Path:
+    """Where rows stream while a batch runs: ``OUT`` for JSON Lines, else ``OUT.part.jsonl``."""
+    return out if _is_jsonl(out) else out.with_name(out.name + ".part.jsonl")
+
+
+def _read_journal(path: Path) -> list[dict[str, Any]]:
+    rows = []
+    if not path.exists():
+        return rows
+    with path.open(encoding="utf-8") as fh:
+        for line in fh:
+            line = line.strip()
+            if not line:
+                continue
+            try:
+                rows.append(json.loads(line))
+            except json.JSONDecodeError:
+                continue  # the half-written last line of a killed run: that task runs again
+    return rows
+
+
+def read_rows(out: str | Path) -> list[dict[str, Any]]:
+    """Every row already in ``out`` (Parquet or JSON Lines) and in its journal."""
+    out = Path(out)
+    rows: list[dict[str, Any]] = []
+    if not _is_jsonl(out) and out.exists():
+        import pyarrow.parquet as pq
+
+        try:
+            rows.extend(pq.read_table(out).to_pylist())
+        except Exception as exc:  # noqa: BLE001 - pyarrow raises several types for a bad file
+            raise InputError(f"cannot read the existing output {out} to resume: {exc}",
+                             "delete it, or pick another --out") from None
+    rows.extend(_read_journal(journal_path(out)))
+    seen: set[tuple[Any, Any]] = set()
+    unique = []
+    for r in rows:  # a run killed between writing the Parquet and removing the journal has both
+        key = (r.get("task_id"), r.get("planner"))
+        if key not in seen:
+            seen.add(key)
+            unique.append(r)
+    return unique
+
+
+def done_tasks(rows: Iterable[dict[str, Any]]) -> set[str]:
+    """The task ids present in ``rows`` (each task writes all its rows at once)."""
+    return {r["task_id"] for r in rows if r.get("task_id")}
+
+
+def _clean(row: dict[str, Any]) -> dict[str, Any]:
+    out = {}
+    for c in COLUMNS:
+        v = row.get(c)
+        if c in _FLOATS:
+            v = None if v is None or (isinstance(v, float) and not math.isfinite(v)) else float(v)
+        elif c in _INTS:
+            v = None if v is None else int(v)
+        elif v is not None:
+            v = str(v)
+        out[c] = v
+    return out
+
+
+def write_parquet(out: Path, rows: list[dict[str, Any]]) -> Path:
+    """Write ``rows`` to ``out`` as Parquet with :data:`COLUMNS`, atomically (NaN stored as null)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    schema = pa.schema([(c, pa.float64() if c in _FLOATS else pa.int64() if c in _INTS else pa.string())
+                        for c in COLUMNS])
+    table = pa.Table.from_pylist([_clean(r) for r in rows], schema=schema)
+    tmp = out.with_name(out.name + ".tmp")
+    try:
+        pq.write_table(table, tmp)
+        os.replace(tmp, out)
+    except OSError as exc:
+        raise OutputError(f"cannot write {out}: {exc.strerror or exc}") from None
+    return out
+
+
+@contextmanager
+def _client(scheduler: str, workers: int | None) -> Iterator[Any]:
+    from distributed import Client, LocalCluster
+
+    if scheduler == "local":
+        n = workers or os.cpu_count() or 1
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               dashboard_address=None, silence_logs=40)
+        client = Client(cluster)
+        try:
+            yield client
+        finally:
+            client.close()
+            cluster.close()
+    elif scheduler.startswith("tcp://"):
+        try:
+            client = Client(scheduler, timeout=10)
+        except OSError as exc:
+            raise InputError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+        try:
+            yield client
+        finally:
+            client.close()
+    else:
+        raise InputError(f"unknown scheduler {scheduler!r}", "use serial, local or tcp://HOST:PORT")
+
+
+def check_scheduler(scheduler: str) -> str:
+    """``scheduler`` if it is ``serial``, ``local`` or ``tcp://HOST:PORT``, else an :class:`InputError`."""
+    if scheduler in ("serial", "local"):
+        return scheduler
+    if scheduler.startswith("tcp://") and ":" in scheduler[len("tcp://"):]:
+        return scheduler
+    raise InputError(f"unknown scheduler {scheduler!r}", "use serial, local or tcp://HOST:PORT")
+
+
+def run_tasks(tasks: list[dict[str, Any]], *, scheduler: str = "serial", workers: int | None = None,
+              on_rows: Callable[[dict[str, Any], list[dict[str, Any]]], None] | None = None,
+              client: Any = None) -> None:
+    """Run ``tasks`` and call ``on_rows(task, rows)`` as each one finishes (in finishing order).
+
+    ``client`` is an existing ``distributed.Client`` to use instead of ``scheduler``.
+    """
+    on_rows = on_rows or (lambda task, rows: None)
+    if client is None and check_scheduler(scheduler) == "serial":
+        for task in tasks:
+            on_rows(task, run_task(task))
+        return
+    if client is not None:
+        _on_dask(client, tasks, on_rows)
+        return
+    with _client(scheduler, workers) as c:
+        _on_dask(c, tasks, on_rows)
+
+
+def _on_dask(client: Any, tasks: list[dict[str, Any]], on_rows) -> None:
+    from distributed import as_completed
+
+    by_key = {}
+    futures = []
+    for task in tasks:
+        key = f"bimnav-mission-{task['task_id']}"
+        by_key[key] = task
+        futures.append(client.submit(run_task, task, key=key, pure=True, retries=1))
+    for future, rows in as_completed(futures, with_results=True):
+        on_rows(by_key[future.key], rows)
+        future.release()
+
+
+def run_batch(tasks: list[dict[str, Any]], out: str | Path, *, scheduler: str = "local", workers: int | None = None,
+              resume: bool = True, progress: bool = True, client: Any = None) -> BatchSummary:
+    """Run mission tasks (:func:`bimnav.batch.expand_jobs`) and write one row per mission and planner to ``out``.
+
+    Parameters
+    ----------
+    tasks
+        From :func:`bimnav.batch.expand_jobs`.
+    out
+        ``.parquet`` (default) or ``.jsonl``; rows already there (and in its journal) are kept and
+        their tasks skipped when ``resume``.
+    scheduler
+        ``serial``, ``local`` or ``tcp://HOST:PORT`` (see the module docs).
+    workers
+        Worker processes of a ``local`` cluster.
+    progress
+        A tqdm bar on stderr.
+    """
+    import time
+
+    from tqdm import tqdm
+
+    out = Path(out)
+    if out.exists() and out.is_dir():
+        raise InputError(f"--out {out} is a folder", "give a file name ending in .parquet or .jsonl")
+    if not out.parent.exists():
+        raise InputError(f"the folder of --out {out} does not exist")
+    check_scheduler(scheduler) if client is None else None
+    journal = journal_path(out)
+    if not resume:
+        for p in {out, journal}:
+            if p.exists():
+                p.unlink()
+    old_rows = read_rows(out)
+    done = done_tasks(old_rows)
+    todo = [t for t in tasks if t["task_id"] not in done]
+    ids = [t["task_id"] for t in tasks]
+    if len(set(ids)) != len(ids):
+        raise InputError("two tasks share one task_id (the same job twice?)")
+    summary = BatchSummary(tasks=len(tasks), skipped=len(tasks) - len(todo), ran=0, rows=0, failed_rows=0, out=out)
+    bar = tqdm(total=len(tasks), initial=summary.skipped, file=sys.stderr, disable=not progress, unit="mission",
+               dynamic_ncols=True, desc="missions")
+    t0 = time.perf_counter()
+    seen: set[str] = set(done)
+    try:
+        with journal.open("a", encoding="utf-8") as fh:
+            def on_rows(task: dict[str, Any], rows: list[dict[str, Any]]) -> None:
+                if task["task_id"] in seen:  # a retried task that had finished after all: keep one copy
+                    return
+                seen.add(task["task_id"])
+                fh.write("".join(json.dumps(_clean(r), allow_nan=False) + "\n" for r in rows))
+                fh.flush()
+                summary.ran += 1
+                summary.rows += len(rows)
+                for r in rows:
+                    summary.by_status[r["status"]] = summary.by_status.get(r["status"], 0) + 1
+                summary.failed_rows += sum(r["status"] != "ok" for r in rows)
+                bar.update(1)
+
+            run_tasks(todo, scheduler=scheduler, workers=workers, on_rows=on_rows, client=client)
+    except OSError as exc:
+        raise OutputError(f"cannot write {journal}: {exc.strerror or exc}") from None
+    finally:
+        bar.close()
+        summary.elapsed_s = time.perf_counter() - t0
+        if not _is_jsonl(out) and journal.exists():
+            write_parquet(out, read_rows(out))
+            journal.unlink()
+    return summary
