@@ -47,7 +47,6 @@ class _Builder:
         self.name = name
         self.f = ifcopenshell.api.project.create_file(version="IFC4")
         self.sb = ShapeBuilder(self.f)
-        self.count = 0
         project = self._entity("IfcProject", name)
         ifcopenshell.api.unit.assign_unit(self.f, units=[ifcopenshell.api.unit.add_si_unit(self.f, unit_type="LENGTHUNIT")])
         model = ifcopenshell.api.context.add_context(self.f, context_type="Model")
@@ -65,8 +64,6 @@ class _Builder:
         e = ifcopenshell.api.root.create_entity(self.f, ifc_class=ifc_class, name=name)
         for k, v in attrs.items():
             setattr(e, k, v)
-        self.count += 1
-        e.GlobalId = ifcopenshell.guid.compress(uuid.uuid5(GUID_NAMESPACE, f"{self.name}:{self.count}:{name}").hex)
         return e
 
     def _place(self, product, z: float, x: float = 0.0, y: float = 0.0) -> None:
@@ -115,6 +112,18 @@ class _Builder:
         return e
 
     def finish(self, filename: str) -> ifcopenshell.file:
+        schema = ifcopenshell.ifcopenshell_wrapper.schema_by_name(self.f.schema)
+        for entity in self.f:  # SETs filled from Python sets: sort by step id (reproducible files)
+            attributes = schema.declaration_by_name(entity.is_a()).all_attributes()
+            for i, attribute in enumerate(attributes):
+                kind = getattr(attribute.type_of_attribute(), "type_of_aggregation_string", lambda: "")()
+                members = entity[i]
+                if kind == "set" and isinstance(members, tuple) and len(members) > 1 \
+                        and all(isinstance(m, ifcopenshell.entity_instance) for m in members):
+                    entity[i] = sorted(members, key=lambda m: m.id())
+        for entity in sorted(self.f.by_type("IfcRoot"), key=lambda e: e.id()):  # fixed GlobalIds
+            entity.GlobalId = ifcopenshell.guid.compress(
+                uuid.uuid5(GUID_NAMESPACE, f"{self.name}:{entity.id()}:{entity.is_a()}").hex)
         h = self.f.header
         h.file_name.name = filename
         h.file_name.time_stamp = "2024-01-01T00:00:00"
