@@ -88,6 +88,14 @@ def _read_journal(path: Path) -> list[dict[str, Any]]:
     return rows
 
 
+def _ends_mid_line(path: Path) -> bool:
+    if not path.exists() or path.stat().st_size == 0:
+        return False
+    with path.open("rb") as fh:
+        fh.seek(-1, os.SEEK_END)
+        return fh.read(1) != b"\n"
+
+
 def read_rows(out: str | Path) -> list[dict[str, Any]]:
     """Every row already in ``out`` (Parquet or JSON Lines) and in its journal."""
     out = Path(out)
@@ -262,6 +270,8 @@ def run_batch(tasks: list[dict[str, Any]], out: str | Path, *, scheduler: str = 
     seen: set[str] = set(done)
     try:
         with journal.open("a", encoding="utf-8") as fh:
+            if _ends_mid_line(journal):
+                fh.write("\n")  # a killed run's half-written last line stays alone (and is skipped)
             def on_rows(task: dict[str, Any], rows: list[dict[str, Any]]) -> None:
                 if task["task_id"] in seen:  # a retried task that had finished after all: keep one copy
                     return
