@@ -63,11 +63,19 @@ def throughput(missions: int, planners: list[str], workers: list[int]) -> list[d
     out.append({"mode": "serial evaluate", "workers": 0, "missions": n, "time_s": round(serial, 2),
                 "missions_per_s": round(n / serial, 3)})
     print(json.dumps(out[-1]), flush=True)
+    clear_cache()
+    t0 = time.perf_counter()
+    s = run_batch(tasks, tmp / "serial.parquet", scheduler="serial", resume=False, progress=False)
+    run = time.perf_counter() - t0
+    out.append({"mode": "batch serial", "workers": 0, "missions": s.ran, "time_s": round(run, 2),
+                "missions_per_s": round(s.ran / run, 3), "vs_serial": round(serial / run, 3)})
+    print(json.dumps(out[-1]), flush=True)
     for w in workers:
         t0 = time.perf_counter()
         cluster = LocalCluster(n_workers=w, threads_per_worker=1, processes=True, host="127.0.0.1",
                                dashboard_address=None, silence_logs=40)
         client = Client(cluster)
+        client.wait_for_workers(w)
         client.run(lambda: __import__("bimnav.batch"))  # imports, numba kernels load lazily per worker
         startup = time.perf_counter() - t0
         t1 = time.perf_counter()

@@ -36,6 +36,7 @@ from .grid import Grid  # noqa: E402
 from .io import load  # noqa: E402
 from .mission import Floor, MissionConfig, MissionResult, Plan, SearchParams, plan, prepare_floor, run_mission  # noqa: E402
 from .scene import Family, Scene, SceneObject, Storey  # noqa: E402
+from .mission.route import RouteResult, run_route  # noqa: E402  (routes across storeys: docs/multistorey.md)
 
 
 def assess(families, assessor: str = "rules", **options):
@@ -46,7 +47,7 @@ def assess(families, assessor: str = "rules", **options):
 
 
 __all__ = [
-    "AssessorError", "BimnavError", "InputError", "MissionError", "NoPathError", "OutputError",
+    "RouteResult", "run_route", "AssessorError", "BimnavError", "InputError", "MissionError", "NoPathError", "OutputError",
     "ResourceLimitError", "StoreyError", "UnsupportedFormatError", "FieldParams", "Band", "floorplan", "Grid",
     "load", "Floor", "MissionConfig", "MissionResult", "Plan", "SearchParams", "plan", "prepare_floor", "run_mission", "Family", "Scene", "SceneObject", "Storey", "assess",
 ]

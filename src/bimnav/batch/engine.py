@@ -164,6 +164,7 @@ def _client(scheduler: str, workers: int | None) -> Iterator[Any]:
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
                                dashboard_address=None, silence_logs=40)
         client = Client(cluster)
+        client.wait_for_workers(n, timeout=120)
         try:
             yield client
         finally:
@@ -211,17 +212,46 @@ def run_tasks(tasks: list[dict[str, Any]], *, scheduler: str = "serial", workers
 
 
 def _on_dask(client: Any, tasks: list[dict[str, Any]], on_rows) -> None:
+    """Submit every task (a model's missions preferably to one worker) and hand on rows as they come."""
     from distributed import as_completed
 
+    home = _homes(client, tasks)
     by_key = {}
     futures = []
     for task in tasks:
         key = f"bimnav-mission-{task['task_id']}"
         by_key[key] = task
-        futures.append(client.submit(run_task, task, key=key, pure=True, retries=1))
+        where = home.get(_group(task))
+        futures.append(client.submit(run_task, task, key=key, pure=True, retries=1,
+                                     workers=[where] if where else None, allow_other_workers=True))
     for future, rows in as_completed(futures, with_results=True):
         on_rows(by_key[future.key], rows)
         future.release()
+
+
+def _group(task: dict[str, Any]) -> str:
+    return f"{task['model']}|{task.get('storey')}|{json.dumps(task['config'].get('robot'), sort_keys=True)}"
+
+
+def _homes(client: Any, tasks: list[dict[str, Any]]) -> dict[str, str]:
+    """A home worker per model group, the biggest groups first to the least loaded worker.
+
+    Only a preference (``allow_other_workers``): an idle or surviving worker still takes any
+    task. It keeps each model's floor on one worker instead of preparing it on every worker.
+    """
+    workers = sorted(client.scheduler_info().get("workers", {}))
+    if len(workers) < 2:
+        return {}
+    sizes: dict[str, int] = {}
+    for t in tasks:
+        sizes[_group(t)] = sizes.get(_group(t), 0) + 1
+    load = dict.fromkeys(workers, 0)
+    home = {}
+    for group, n in sorted(sizes.items(), key=lambda kv: (-kv[1], kv[0])):
+        w = min(workers, key=lambda w: (load[w], w))
+        home[group] = w
+        load[w] += n
+    return home
 
 
 def run_batch(tasks: list[dict[str, Any]], out: str | Path, *, scheduler: str = "local", workers: int | None = None,
