@@ -12,7 +12,15 @@ import pandas as pd
 import pytest
 import yaml
 
-from bimnav.batch import COLUMNS, evaluate_on, expand_jobs, read_jobs, read_rows, run_batch, worker_stats
+from bimnav.batch import (
+    COLUMNS,
+    evaluate_on,
+    expand_jobs,
+    read_jobs,
+    read_rows,
+    run_batch,
+    worker_stats,
+)
 from bimnav.batch.engine import journal_path
 from bimnav.cli import main
 from bimnav.cli.batch import setting_names
