@@ -222,8 +222,8 @@ def _on_dask(client: Any, tasks: list[dict[str, Any]], on_rows) -> None:
         key = f"bimnav-mission-{task['task_id']}"
         by_key[key] = task
         where = home.get(_group(task))
-        futures.append(client.submit(run_task, task, key=key, pure=True, retries=1,
-                                     workers=[where] if where else None, allow_other_workers=True))
+        placement = {"workers": [where], "allow_other_workers": True} if where else {}
+        futures.append(client.submit(run_task, task, key=key, pure=True, retries=1, **placement))
     for future, rows in as_completed(futures, with_results=True):
         on_rows(by_key[future.key], rows)
         future.release()
