@@ -4,11 +4,12 @@
     python -m benchmarks.batch survive --missions 50 --out /tmp/b.parquet   # kill a worker, kill the batch, resume
 
 ``throughput`` plans the same seeded random missions (``--missions`` per shared model, the
-planners of ``--planners``) three ways in one run: serial in this process (what ``bimnav
-evaluate`` does: prepare each model, plan its missions), and ``run_batch`` on a LocalCluster of
-1 and 2 worker processes (cluster start-up timed apart). Every model is loaded from a warm
-geometry cache first, so all three pay the same per-model preparation. Prints one JSON line per
-measurement and a table.
+planners of ``--planners``) in one run: serial in this process (what ``bimnav evaluate`` does:
+prepare each model, plan its missions), ``run_batch`` serially (the same plus the batch's row
+metrics), and ``run_batch`` on a LocalCluster of 1 and 2 worker processes (cluster start-up
+timed apart), twice each: *cold* (each fresh worker imports bimnav, loads the models from the
+warm on-disk geometry cache and prepares their floors) and *warm* (the workers' floor caches
+hold them: the steady state of a long batch). Prints one JSON line per measurement and a table.
 
 ``survive`` runs ``bimnav batch`` as a subprocess over every shared model x ``--missions``
 missions with 2 workers, SIGKILLs one worker process once a quarter of the missions are in,
@@ -78,18 +79,19 @@ def throughput(missions: int, planners: list[str], workers: list[int]) -> list[d
         client.wait_for_workers(w)
         client.run(lambda: __import__("bimnav.batch"))  # imports, numba kernels load lazily per worker
         startup = time.perf_counter() - t0
-        t1 = time.perf_counter()
-        s = run_batch(tasks, tmp / f"w{w}.parquet", client=client, resume=False, progress=False)
-        run = time.perf_counter() - t1
+        for phase in ("cold", "warm"):  # cold: workers load and prepare every model; warm: their caches hold them
+            t1 = time.perf_counter()
+            s = run_batch(tasks, tmp / f"w{w}-{phase}.parquet", client=client, resume=False, progress=False)
+            run = time.perf_counter() - t1
+            out.append({"mode": f"batch LocalCluster {phase}", "workers": w, "missions": s.ran,
+                        "time_s": round(run, 2), "startup_s": round(startup, 2),
+                        "missions_per_s": round(s.ran / run, 3), "vs_serial": round(serial / run, 3)})
+            print(json.dumps(out[-1]), flush=True)
         client.close()
         cluster.close()
-        out.append({"mode": "batch LocalCluster", "workers": w, "missions": s.ran, "time_s": round(run, 2),
-                    "startup_s": round(startup, 2), "missions_per_s": round(s.ran / run, 3),
-                    "vs_serial": round(serial / run, 3)})
-        print(json.dumps(out[-1]), flush=True)
-    print(f"\n{'mode':<22} {'workers':>7} {'missions':>8} {'time (s)':>9} {'missions/s':>10} {'vs serial':>9}")
+    print(f"\n{'mode':<27} {'workers':>7} {'missions':>8} {'time (s)':>9} {'missions/s':>10} {'vs serial':>9}")
     for r in out:
-        print(f"{r['mode']:<22} {r['workers']:>7} {r['missions']:>8} {r['time_s']:>9.2f} {r['missions_per_s']:>10.3f} "
+        print(f"{r['mode']:<27} {r['workers']:>7} {r['missions']:>8} {r['time_s']:>9.2f} {r['missions_per_s']:>10.3f} "
               f"{r.get('vs_serial', 1.0):>9.2f}")
     return out
 

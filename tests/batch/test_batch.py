@@ -235,3 +235,15 @@ def test_evaluate_cli_keeps_its_output_with_a_scheduler_option(capsys):
     assert main(["evaluate", CORRIDOR, "--missions", "2", "--planners", "mha", "--json", "-q",
                  "--scheduler", "serial"]) == 0
     assert json.loads(capsys.readouterr().out)["missions"] == doc["missions"]
+
+
+@pytest.mark.slow
+def test_evaluate_cli_on_a_one_worker_local_cluster_equals_serial(capsys):
+    args = ["evaluate", CORRIDOR, "--missions", "3", "--seed", "5", "--planners", "cost", "--json", "-q"]
+    assert main(args) == 0
+    serial = json.loads(capsys.readouterr().out)
+    assert main(args + ["--scheduler", "local", "--workers", "1"]) == 0
+    local = json.loads(capsys.readouterr().out)
+    assert set(local) == set(serial) and local["storey"] == serial["storey"]
+    lengths = [[r["path_length_m"] for r in m["results"].values()] for m in local["mission_results"]]
+    assert lengths == [[r["path_length_m"] for r in m["results"].values()] for m in serial["mission_results"]]
