@@ -6,8 +6,9 @@ gives the same rows on any worker, at any time — so Dask may run it again afte
 
 The heavy part of a mission (load, floor plan, clearance, configuration space, danger
 assessment: :func:`bimnav.mission.prepare_floor`) is kept in a per-process cache keyed by
-``(model path, file size and mtime, robot/floor/danger settings)``, so a worker prepares each
-model once and every mission of that model it runs shares it.
+``(model path, file size and mtime, robot/floor/danger settings)`` (the danger field for
+``exposure`` also by the field settings), so a worker prepares each model once and every
+mission of that model it runs shares it.
 """
 
 from __future__ import annotations
@@ -35,7 +36,8 @@ HAZARD_DANGER = 0.5
 #: How many prepared floors a worker keeps (least recently used dropped first).
 CACHE_SIZE = 8
 
-_FLOORS: OrderedDict[str, tuple[Floor, np.ndarray]] = OrderedDict()
+_FLOORS: OrderedDict[str, Floor] = OrderedDict()
+_POTENTIALS: dict[tuple[str, str], np.ndarray] = {}
 _SAMPLES: dict[tuple[str, int, int], list[dict[str, Any]]] = {}
 STATS = {"prepared": 0, "reused": 0}
 
@@ -59,32 +61,39 @@ def floor_key(model: str, config: MissionConfig) -> str:
     except OSError:
         ident = [str(p), None, None]
     sections = {k: getattr(config, k).model_dump(mode="json") for k in ("robot", "floor", "danger")}
-    return config_hash([ident, sections, config.fields.model_dump(mode="json")])
+    return config_hash([ident, sections])
 
 
 def cached_floor(model: str, config: MissionConfig) -> tuple[Floor, np.ndarray]:
-    """The prepared floor of ``model`` and its danger potential, from this process's cache."""
+    """The prepared floor of ``model`` and its danger potential (for the fields of ``config``), cached."""
     key = floor_key(model, config)
-    hit = _FLOORS.get(key)
-    if hit is not None:
+    floor = _FLOORS.get(key)
+    if floor is not None:
         _FLOORS.move_to_end(key)
         STATS["reused"] += 1
-        return hit
-    floor = prepare_floor(model, config)
-    coefficients = object_coefficients(floor.grid, floor.danger_of, config.fields.default_danger,
-                                       config.fields.boundary_danger)
-    potential = repulsive_potential(emitter_labels(floor.grid), coefficients, floor.grid.resolution,
-                                    config.fields)[1]
-    _FLOORS[key] = (floor, potential)
-    STATS["prepared"] += 1
-    while len(_FLOORS) > CACHE_SIZE:
-        _FLOORS.popitem(last=False)
+    else:
+        floor = prepare_floor(model, config)
+        _FLOORS[key] = floor
+        STATS["prepared"] += 1
+        while len(_FLOORS) > CACHE_SIZE:
+            _FLOORS.popitem(last=False)
+    fkey = (key, config_hash(config.fields.model_dump(mode="json")))
+    potential = _POTENTIALS.get(fkey)
+    if potential is None:
+        coefficients = object_coefficients(floor.grid, floor.danger_of, config.fields.default_danger,
+                                           config.fields.boundary_danger)
+        potential = repulsive_potential(emitter_labels(floor.grid), coefficients, floor.grid.resolution,
+                                        config.fields)[1]
+        _POTENTIALS[fkey] = potential
+        while len(_POTENTIALS) > CACHE_SIZE:
+            _POTENTIALS.pop(next(iter(_POTENTIALS)))
     return floor, potential
 
 
 def clear_cache() -> None:
     """Forget every prepared floor of this process."""
     _FLOORS.clear()
+    _POTENTIALS.clear()
     _SAMPLES.clear()
 
 
