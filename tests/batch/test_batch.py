@@ -132,7 +132,10 @@ def test_bad_scheduler_and_out(tmp_path, capsys):
     assert "unknown scheduler 'yarn'" in capsys.readouterr().err
     assert main(["batch", str(jobs), "--out", str(tmp_path / "missing" / "o.parquet"), "--scheduler", "serial"]) == 2
     assert "does not exist" in capsys.readouterr().err
-    assert main(["batch", str(jobs), "--out", str(tmp_path), "--scheduler", "serial"]) == 2
+    assert main(["batch", str(jobs), "--out", str(tmp_path / "o.csv"), "--scheduler", "serial"]) == 2
+    assert "must end in .parquet or .jsonl" in capsys.readouterr().err
+    (tmp_path / "dir.parquet").mkdir()
+    assert main(["batch", str(jobs), "--out", str(tmp_path / "dir.parquet"), "--scheduler", "serial"]) == 2
     assert "is a folder" in capsys.readouterr().err
     with pytest.raises(InputError):
         read_jobs(tmp_path / "none.yaml")

@@ -190,3 +190,14 @@ def test_duplex_stairs_only_with_stairs(scenes):
     check_legs(route)
     with pytest.raises(NoPathError, match="stairs not allowed"):
         run_route(duplex, cfg.with_(route={"stairs": False}), start=points[0], goal=points[1], floors=floors)
+
+
+def test_cli_compare_across_storeys(capsys):
+    rc = main(["compare", str(OFFICE), "--start", "2,2", "--start-storey", "Ground Floor", "--goal", "2,18",
+               "--goal-storey", "Upper Floor", "--planners", "mha,cost", "--lift", "Lift A=off", "--json", "-q"])
+    assert rc == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [r["planner"] for r in doc["results"]] == ["astar", "mha", "cost"]
+    assert [t["name"] for t in doc["transitions"]] == ["Ramp"]
+    lengths = {r["planner"]: r["path_length_m"] for r in doc["results"]}
+    assert lengths["mha"] >= lengths["astar"] - 1e-6 and lengths["astar"] > 16.0  # the ramp's 16 m included

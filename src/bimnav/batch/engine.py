@@ -277,6 +277,8 @@ def run_batch(tasks: list[dict[str, Any]], out: str | Path, *, scheduler: str = 
     from tqdm import tqdm
 
     out = Path(out)
+    if not out.name.lower().endswith((".parquet", ".pq", ".jsonl", ".ndjson")):
+        raise InputError(f"--out {out}: the name must end in .parquet or .jsonl")
     if out.exists() and out.is_dir():
         raise InputError(f"--out {out} is a folder", "give a file name ending in .parquet or .jsonl")
     if not out.parent.exists():

@@ -10,8 +10,15 @@ from ..mission import BASELINE, COMPARE_PLANNERS, PLANNERS, plan_floor
 from ..mission.compare import ratios, results_table
 from ..mission.run import MissionResult
 from ..report.write import write_outputs
-from .common import (add_mission_options, add_model_options, add_output_options, add_planner_options,
-                     mission_config, progress_printer)
+from .common import (
+    add_mission_options,
+    add_model_options,
+    add_output_options,
+    add_planner_options,
+    add_route_options,
+    mission_config,
+    progress_printer,
+)
 from .mission import prepare, print_families
 
 DEFAULT_SET = ",".join(COMPARE_PLANNERS)
@@ -29,6 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default=None, help="also write report.json, path.json (last planner), plan.png here")
     p.add_argument("--json", action="store_true", help="print the results as JSON")
     add_mission_options(p)
+    add_route_options(p)
     add_model_options(p)
     add_output_options(p)
     add_planner_options(p)
@@ -48,6 +56,12 @@ def parse_planners(text: str) -> tuple[str, ...]:
 def run(args: argparse.Namespace) -> int:
     say = progress_printer(args.quiet)
     config = mission_config(args, planners=parse_planners(args.planners))
+    from .plan import across_storeys
+
+    if across_storeys(args):
+        return compare_across(args, config, say)
+    if args.start_storey is not None:
+        config = config.with_(floor={"storey": args.start_storey})
     floor = prepare(args, config, say)
     result = MissionResult(config=config, floor=floor, start=args.start, goal=args.goal,
                            plans=plan_floor(floor, args.start, args.goal, config, say))
@@ -61,4 +75,34 @@ def run(args: argparse.Namespace) -> int:
     print_families(floor.danger_rows)
     print()
     print(results_table(plans))
+    return 0
+
+
+def compare_across(args: argparse.Namespace, config, say) -> int:
+    """Every planner on each leg of a route across storeys; totals per planner (same legs and rides)."""
+    from ..mission.route import run_route
+    from ..report.write import build_route_report, write_route_outputs
+
+    route = run_route(args.model, config, start=(*args.start, args.start_storey),
+                      goal=(*args.goal, args.goal_storey), progress=None if args.quiet else say)
+    if args.out:
+        write_route_outputs(args.out, route)
+    ridden = sum(r["length_m"] or 0.0 for r in route.rides if r["kind"] != "lift")
+    rows = []
+    for k, key in enumerate(route.config.planner_keys):
+        plans = [leg.plans[k] for leg in route.legs]
+        rows.append({"planner": key, "label": plans[0].label,
+                     "path_length_m": round(sum(p.metrics["path_length_m"] for p in plans) + ridden, 6),
+                     "min_clearance_m": round(min(p.metrics["min_clearance_m"] for p in plans), 6),
+                     "time_s": round(sum(p.metrics["time_s"] for p in plans), 6)})
+    if args.json:
+        doc = build_route_report(route)
+        print(json.dumps({"results": rows, "legs": doc["legs"], "transitions": doc["transitions"]}, indent=2,
+                         allow_nan=False))
+        return 0
+    rides = ", ".join(f"{r['name']} ({r['from_storey']} -> {r['to_storey']})" for r in route.rides)
+    print(f"route {' -> '.join(route.storeys)} via {rides}; cost {route.cost_m:.2f} m-equivalent")
+    print(f"{'Algorithm':<26} {'Path length (m)':>15} {'Min clear. (m)':>14} {'Time (s)':>9}")
+    for r in rows:
+        print(f"{r['label']:<26} {r['path_length_m']:>15.2f} {r['min_clearance_m']:>14.2f} {r['time_s']:>9.3f}")
     return 0
