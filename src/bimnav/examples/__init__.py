@@ -4,6 +4,10 @@ The paper's suite of rooms, re-created as IFC4 (``suite_scenario1.ifc``, ``suite
 with its two missions (``missions.json``); rebuild them with
 ``python -m bimnav.examples.build_suite``. See ``docs/suite.md``.
 
+Two small multi-storey models for routes across storeys: ``office_lifts_ramp.ifc`` (two lifts
+and a ramp) and ``hospital_wing.ifc`` (two bed lifts); rebuild them with
+``python -m bimnav.examples.build_multistorey``. See ``docs/multistorey.md``.
+
 >>> example_path("suite_scenario1.ifc").name
 'suite_scenario1.ifc'
 >>> load_missions()["scenario2"]["doors"]["side"]["name"]
