@@ -74,7 +74,7 @@ def throughput(missions: int, planners: list[str], workers: list[int]) -> list[d
     for w in workers:
         t0 = time.perf_counter()
         cluster = LocalCluster(n_workers=w, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None, silence_logs=40)
+                               dashboard_address=":0", silence_logs=40)
         client = Client(cluster)
         client.wait_for_workers(w)
         client.run(lambda: __import__("bimnav.batch"))  # imports, numba kernels load lazily per worker

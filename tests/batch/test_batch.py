@@ -168,7 +168,7 @@ def test_evaluate_on_serial_equals_evaluate():
 def cluster():
     from distributed import Client, LocalCluster
 
-    lc = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
+    lc = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=":0",
                       silence_logs=40)
     client = Client(lc)
     yield client
@@ -216,6 +216,21 @@ def test_cluster_batch_survives_a_killed_worker_and_equals_serial(tmp_path, clus
     pd.testing.assert_frame_equal(a, b)
     again = run_batch(tasks, out, client=cluster, progress=False)
     assert (again.skipped, again.ran) == (len(tasks), 0)
+    address = cluster.scheduler.address  # the same cluster, reached as --scheduler tcp://HOST:PORT
+    assert address.startswith("tcp://127.0.0.1:")
+    by_tcp = run_batch(tasks[:3], tmp_path / "tcp.jsonl", scheduler=address, progress=False)
+    assert by_tcp.ran == 3
+    pd.testing.assert_frame_equal(table(read_rows(tmp_path / "tcp.jsonl")),
+                                  table(b[b["task_id"].isin([t["task_id"] for t in tasks[:3]])]).reset_index(drop=True),
+                                  check_dtype=False)
+
+
+@pytest.mark.slow
+def test_unreachable_scheduler_is_one_line(tmp_path, capsys):
+    jobs = small_jobs(tmp_path)
+    assert main(["batch", str(jobs), "--out", str(tmp_path / "o.parquet"), "--scheduler", "tcp://127.0.0.1:9", "-q"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "cannot reach the Dask scheduler" in err[0], err
 
 
 @pytest.mark.slow

@@ -162,7 +162,7 @@ def _client(scheduler: str, workers: int | None) -> Iterator[Any]:
     if scheduler == "local":
         n = workers or os.cpu_count() or 1
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None, silence_logs=40)
+                               dashboard_address=":0", silence_logs=40)
         client = Client(cluster)
         client.wait_for_workers(n, timeout=120)
         try:
