@@ -101,7 +101,7 @@ def read_rows(out: str | Path) -> list[dict[str, Any]]:
     out = Path(out)
     rows: list[dict[str, Any]] = []
     if not _is_jsonl(out) and out.exists():
-        import pyarrow.parquet as pq
+        pq = _need("pyarrow.parquet", "reading a Parquet output")
 
         try:
             rows.extend(pq.read_table(out).to_pylist())
@@ -140,9 +140,8 @@ def _clean(row: dict[str, Any]) -> dict[str, Any]:
 
 def write_parquet(out: Path, rows: list[dict[str, Any]]) -> Path:
     """Write ``rows`` to ``out`` as Parquet with :data:`COLUMNS`, atomically (NaN stored as null)."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
+    pa = _need("pyarrow", "a Parquet output (.jsonl needs nothing)")
+    pq = _need("pyarrow.parquet", "a Parquet output")
     schema = pa.schema([(c, pa.float64() if c in _FLOATS else pa.int64() if c in _INTS else pa.string())
                         for c in COLUMNS])
     table = pa.Table.from_pylist([_clean(r) for r in rows], schema=schema)
@@ -155,9 +154,20 @@ def write_parquet(out: Path, rows: list[dict[str, Any]]) -> Path:
     return out
 
 
+def _need(module: str, what: str) -> Any:
+    """Import an optional dependency, or say in one line how to install it."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise InputError(f"{what} needs {module.split('.')[0]}", "pip install 'bimnav[batch]'") from None
+
+
 @contextmanager
 def _client(scheduler: str, workers: int | None) -> Iterator[Any]:
-    from distributed import Client, LocalCluster
+    distributed = _need("distributed", f"--scheduler {scheduler}")
+    Client, LocalCluster = distributed.Client, distributed.LocalCluster
 
     if scheduler == "local":
         n = workers or os.cpu_count() or 1
@@ -283,7 +293,10 @@ def run_batch(tasks: list[dict[str, Any]], out: str | Path, *, scheduler: str = 
         raise InputError(f"--out {out} is a folder", "give a file name ending in .parquet or .jsonl")
     if not out.parent.exists():
         raise InputError(f"the folder of --out {out} does not exist")
-    check_scheduler(scheduler) if client is None else None
+    if client is None:
+        check_scheduler(scheduler)
+    if not _is_jsonl(out):
+        _need("pyarrow.parquet", "a Parquet output (.jsonl needs nothing)")  # before any mission runs
     journal = journal_path(out)
     if not resume:
         for p in {out, journal}:
