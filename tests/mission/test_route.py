@@ -112,6 +112,8 @@ def test_everything_off_is_a_clear_error(office):
         run_route(office, MissionConfig(route={"lifts": {"Lift Z": "off"}}), start=START, goal=GOAL)
     with pytest.raises(StoreyError):
         run_route(office, MissionConfig(), start=(2, 2, "Basement"), goal=GOAL)
+    with pytest.raises(InputError, match="start must be"):
+        run_route(office, MissionConfig(), start=("a", 2, "Ground Floor"), goal=GOAL)
 
 
 def test_hospital_lift_out_of_service(hospital):

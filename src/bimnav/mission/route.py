@@ -362,12 +362,11 @@ def run_route(model: str | Path | Scene, config: MissionConfig | None = None, *,
     """
     config = config or MissionConfig()
     say = progress or _quiet
+    start_xy, goal_xy = _point(start, "start"), _point(goal, "goal")
     scene = model if isinstance(model, Scene) else load_model(model, config, progress)
     name = str(model) if not isinstance(model, Scene) else (scene.source or "scene")
     s_storey = _storey_name(scene, start[2] if len(start) > 2 and start[2] is not None else config.floor.storey)
     g_storey = _storey_name(scene, goal[2] if len(goal) > 2 and goal[2] is not None else config.floor.storey)
-    start_xy = (float(start[0]), float(start[1]))
-    goal_xy = (float(goal[0]), float(goal[1]))
     transitions = find_transitions(scene, config.route)
     usable = [t for t in transitions if t.enabled]
     floors = floors if floors is not None else {}
@@ -457,6 +456,19 @@ def run_route(model: str | Path | Scene, config: MissionConfig | None = None, *,
         legs.append(_leg(floors, at, leg_from, ("goal",), config, elevation, chosen_key, say))
     return RouteResult(config=config, model=name, start=(*start_xy, s_storey), goal=(*goal_xy, g_storey), legs=legs,
                        rides=rides, transitions=transitions, cost_m=cost, notes=notes)
+
+
+def _point(p: Sequence[Any], what: str) -> tuple[float, float]:
+    """(x, y) of an ``(x, y[, storey])``, or one :class:`InputError` line."""
+    try:
+        if len(p) not in (2, 3):
+            raise ValueError
+        x, y = float(p[0]), float(p[1])
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be (x, y, storey) in metres, got {p!r}") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise InputError(f"{what} must be finite, got {p!r}")
+    return x, y
 
 
 def _checked_cell(floor: Floor, xy: tuple[float, float], what: str) -> tuple[int, int]:
