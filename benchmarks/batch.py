@@ -3,7 +3,8 @@
     python -m benchmarks.batch throughput --missions 5            # the ratio table
     python -m benchmarks.batch survive --missions 50 --out /tmp/b.parquet   # kill a worker, kill the batch, resume
 
-``throughput`` plans the same seeded random missions (``--missions`` per shared model, the
+``throughput`` (after warming this process's geometry caches and numba kernels) plans the same
+seeded random missions (``--missions`` per shared model, the
 planners of ``--planners``) in one run: serial in this process (what ``bimnav evaluate`` does:
 prepare each model, plan its missions), ``run_batch`` serially (the same plus the batch's row
 metrics), and ``run_batch`` on a LocalCluster of 1 and 2 worker processes (cluster start-up
@@ -52,8 +53,8 @@ def throughput(missions: int, planners: list[str], workers: list[int]) -> list[d
     tmp = Path(tempfile.mkdtemp(prefix="bimnav-bench-batch-"))
     tasks = expand_jobs(read_jobs(jobs_yaml(tmp / "jobs.yaml", missions, planners)))
     config = MissionConfig(planners=tuple(planners), outputs={"figures": False})
-    for m in MODELS:  # warm the on-disk geometry cache
-        prepare_floor(SHARED / m, config)
+    floors = [prepare_floor(SHARED / m, config) for m in MODELS]  # warm the geometry caches
+    evaluate(floors[-1], missions=2, seed=99, config=config)  # and this process's numba kernels
     clear_cache()
     t0 = time.perf_counter()
     n = 0

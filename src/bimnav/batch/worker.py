@@ -39,7 +39,7 @@ CACHE_SIZE = 8
 _FLOORS: OrderedDict[str, Floor] = OrderedDict()
 _POTENTIALS: dict[tuple[str, str], np.ndarray] = {}
 _SAMPLES: dict[tuple[str, int, int], list[dict[str, Any]]] = {}
-STATS = {"prepared": 0, "reused": 0}
+STATS = {"prepared": 0, "reused": 0, "tasks": 0}
 
 
 def config_hash(data: Any) -> str:
@@ -155,6 +155,7 @@ def run_task(task: dict[str, Any]) -> list[dict[str, Any]]:
     that does not load) gives rows with ``status`` ``"failed"`` and the message in ``error``;
     anything else (a bug) gives ``status`` ``"error"`` and the exception's last line.
     """
+    STATS["tasks"] += 1
     config = MissionConfig.checked(task["config"])
     if task.get("kind") == "evaluation":
         return _evaluation_record(task, config)
@@ -214,5 +215,5 @@ def _evaluation_record(task: dict[str, Any], config: MissionConfig) -> list[dict
 
 
 def worker_stats() -> dict[str, int]:
-    """How many floors this process prepared and how often it reused one (for tests and benchmarks)."""
+    """How many tasks this process ran, floors it prepared and times it reused one (tests, benchmarks)."""
     return dict(STATS, cached=len(_FLOORS))
