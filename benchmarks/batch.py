@@ -56,14 +56,17 @@ def throughput(missions: int, planners: list[str], workers: list[int]) -> list[d
     floors = [prepare_floor(SHARED / m, config) for m in MODELS]  # warm the geometry caches
     evaluate(floors[-1], missions=2, seed=99, config=config)  # and this process's numba kernels
     clear_cache()
-    t0 = time.perf_counter()
-    n = 0
-    for m in MODELS:
-        ev = evaluate(prepare_floor(SHARED / m, config), missions=missions, seed=0, config=config)
-        n += len(ev.missions) + len(ev.failures)
-    serial = time.perf_counter() - t0
+    runs = []
+    for _ in range(2):  # twice: the machine is shared, keep the faster (ratios stay conservative)
+        t0 = time.perf_counter()
+        n = 0
+        for m in MODELS:
+            ev = evaluate(prepare_floor(SHARED / m, config), missions=missions, seed=0, config=config)
+            n += len(ev.missions) + len(ev.failures)
+        runs.append(time.perf_counter() - t0)
+    serial = min(runs)
     out.append({"mode": "serial evaluate", "workers": 0, "missions": n, "time_s": round(serial, 2),
-                "missions_per_s": round(n / serial, 3)})
+                "missions_per_s": round(n / serial, 3), "runs_s": [round(r, 2) for r in runs]})
     print(json.dumps(out[-1]), flush=True)
     clear_cache()
     t0 = time.perf_counter()
