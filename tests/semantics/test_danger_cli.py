@@ -85,7 +85,7 @@ def test_unreachable_endpoint_warns_and_falls_back(capsys, threerooms):
 
 @pytest.mark.parametrize("extra, message", [
     (["--assessor", "manual"], "needs a danger file"),
-    (["--overrides", "/nonexistent/o.yaml"], "Cannot read the manual danger file"),
+    (["--overrides", "/nonexistent/o.yaml"], "cannot read the manual danger file"),
     (["--context-file", "/nonexistent/notes.txt"], "cannot read the context file"),
     (["--storey", "Attic"], "no storey 'Attic'"),
     (["--assessor", "openai"], "needs an API key"),

@@ -15,7 +15,8 @@ from contextlib import contextmanager
 
 from ..errors import BimnavError
 
-COMMANDS = ("demo", "plan", "compare", "tradeoff", "assess", "storeys", "floorplan", "evaluate", "export", "serve")
+COMMANDS = ("demo", "plan", "compare", "tradeoff", "assess", "storeys", "floorplan", "evaluate", "export", "serve",
+            "batch")
 
 
 POINT_OPTIONS = ("--start", "--goal")

@@ -102,55 +102,53 @@ def _distribution(values: Sequence[float]) -> dict[str, float | None]:
 DEFAULT_EVALUATED: tuple[str, ...] = ("mha_smoothed", "mha", "cost", "nav2")
 
 
-def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: MissionConfig | None = None,
-             progress: Callable[[str], None] | None = None) -> Evaluation:
-    """Plan ``missions`` seeded random missions with the baseline and each of the config's planners.
-
-    Missions join walkable points in different spaces of the floor (:func:`region_masks`).
-
-    Returns
-    -------
-    Evaluation
-        ``planners[key]`` has ``length_ratio``, ``ado_ratio``, ``exposure_ratio``,
-        ``hazard_clearance_gain_m`` (each ``median``, ``p10``, ``p90`` over the missions),
-        ``min_clearance_gain_m``, ``detour`` and ``time_s``, and ``vs_nav2`` (the same four
-        against the ``nav2`` planner) when it ran.
-    """
-    config = config or floor.config
-    if config.baseline is None:
-        config = config.with_(baseline=BASELINE)
+def evaluation_missions(floor: Floor, missions: int, seed: int) -> list[dict[str, Any]]:
+    """The seeded random missions :func:`evaluate` plans on a floor (``start``, ``goal``, ``from``, ``to``)."""
     spaces = [o for o in floor.scene.on_storey(floor.grid.storey) if o.role == "space"]
     regions = region_masks(floor.grid, spaces, floor.traversable)
-    chosen = sample_missions(floor.grid, regions, floor.traversable, missions, seed)
-    keys = config.planner_keys
-    rows: list[dict[str, Any]] = []
-    failures: list[dict[str, Any]] = []
-    for k, m in enumerate(chosen):
-        if progress:
-            progress(f"mission {k + 1}/{len(chosen)}: {m['from']} -> {m['to']}")
-        t0 = time.perf_counter()
-        try:
-            plans = plan_floor(floor, (m["start"][0], m["start"][1]), (m["goal"][0], m["goal"][1]), config)
-        except BimnavError as exc:
-            failures.append({**m, "error": str(exc)})
-            continue
-        row = {**m, "time_s": round(time.perf_counter() - t0, 4), "results": {},
-               "warnings": sorted({w for p in plans for w in p.warnings})}
-        nav2 = next((p for p in plans if p.planner == "nav2"), None)
-        for p in plans:
-            hz = p.metrics.get("hazard_clearance_m")
-            row["results"][p.planner] = {"path_length_m": round(p.metrics["path_length_m"], 4),
-                                         "ado_m": round(p.metrics["ado_m"], 4),
-                                         "min_clearance_m": round(p.metrics["min_clearance_m"], 4),
-                                         "exposure": round(p.metrics["exposure"], 4),
-                                         "hazard_clearance_m": None if hz is None else round(hz, 4),
-                                         "detour": round(p.metrics.get("detour", 0.0), 4),
-                                         "time_s": round(p.metrics["time_s"], 4),
-                                         **({k2: _r4(v2) for k2, v2 in ratios(p, plans[0]).items()}
-                                            if p is not plans[0] else {})}
-            if nav2 is not None and p is not nav2 and p is not plans[0]:
-                row["results"][p.planner]["vs_nav2"] = {k2: _r4(v2) for k2, v2 in ratios(p, nav2).items()}
-        rows.append(row)
+    return sample_missions(floor.grid, regions, floor.traversable, missions, seed)
+
+
+def evaluation_config(floor: Floor, config: MissionConfig | None = None) -> MissionConfig:
+    """The config :func:`evaluate` plans with: the floor's (or ``config``), with a baseline."""
+    config = config or floor.config
+    return config.with_(baseline=BASELINE) if config.baseline is None else config
+
+
+def mission_record(floor: Floor, mission: dict[str, Any], config: MissionConfig) -> tuple[dict[str, Any], bool]:
+    """Plan one mission of :func:`evaluation_missions`; returns (row, planned).
+
+    ``row`` is an :attr:`Evaluation.missions` row (``results`` per planner, ratios against the
+    first and, when the ``nav2`` planner ran, ``vs_nav2``) when ``planned``, else an
+    :attr:`Evaluation.failures` row (with ``error``).
+    """
+    t0 = time.perf_counter()
+    try:
+        plans = plan_floor(floor, (mission["start"][0], mission["start"][1]),
+                           (mission["goal"][0], mission["goal"][1]), config)
+    except BimnavError as exc:
+        return {**mission, "error": str(exc)}, False
+    row = {**mission, "time_s": round(time.perf_counter() - t0, 4), "results": {},
+           "warnings": sorted({w for p in plans for w in p.warnings})}
+    nav2 = next((p for p in plans if p.planner == "nav2"), None)
+    for p in plans:
+        hz = p.metrics.get("hazard_clearance_m")
+        row["results"][p.planner] = {"path_length_m": round(p.metrics["path_length_m"], 4),
+                                     "ado_m": round(p.metrics["ado_m"], 4),
+                                     "min_clearance_m": round(p.metrics["min_clearance_m"], 4),
+                                     "exposure": round(p.metrics["exposure"], 4),
+                                     "hazard_clearance_m": None if hz is None else round(hz, 4),
+                                     "detour": round(p.metrics.get("detour", 0.0), 4),
+                                     "time_s": round(p.metrics["time_s"], 4),
+                                     **({k2: _r4(v2) for k2, v2 in ratios(p, plans[0]).items()}
+                                        if p is not plans[0] else {})}
+        if nav2 is not None and p is not nav2 and p is not plans[0]:
+            row["results"][p.planner]["vs_nav2"] = {k2: _r4(v2) for k2, v2 in ratios(p, nav2).items()}
+    return row, True
+
+
+def summarize(rows: list[dict[str, Any]], failures: list[dict[str, Any]], keys: Sequence[str]) -> Evaluation:
+    """The :class:`Evaluation` of planned ``rows`` and ``failures`` for planners ``keys`` (baseline first)."""
     summary: dict[str, dict[str, Any]] = {}
     for key in keys[1:]:
         rs = [r["results"][key] for r in rows]
@@ -171,6 +169,34 @@ def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: Mission
     return Evaluation(missions=rows, failures=failures, planners=summary,
                       baseline={"planner": keys[0],
                                 "time_s": _distribution([r["results"][keys[0]]["time_s"] for r in rows])})
+
+
+def evaluate(floor: Floor, *, missions: int = 20, seed: int = 0, config: MissionConfig | None = None,
+             progress: Callable[[str], None] | None = None) -> Evaluation:
+    """Plan ``missions`` seeded random missions with the baseline and each of the config's planners.
+
+    Missions join walkable points in different spaces of the floor (:func:`region_masks`).
+    This is the serial, in-process run; :func:`bimnav.batch.evaluate_on` runs the same
+    missions on a Dask cluster and gives the same :class:`Evaluation`.
+
+    Returns
+    -------
+    Evaluation
+        ``planners[key]`` has ``length_ratio``, ``ado_ratio``, ``exposure_ratio``,
+        ``hazard_clearance_gain_m`` (each ``median``, ``p10``, ``p90`` over the missions),
+        ``min_clearance_gain_m``, ``detour`` and ``time_s``, and ``vs_nav2`` (the same four
+        against the ``nav2`` planner) when it ran.
+    """
+    config = evaluation_config(floor, config)
+    chosen = evaluation_missions(floor, missions, seed)
+    rows: list[dict[str, Any]] = []
+    failures: list[dict[str, Any]] = []
+    for k, m in enumerate(chosen):
+        if progress:
+            progress(f"mission {k + 1}/{len(chosen)}: {m['from']} -> {m['to']}")
+        row, planned = mission_record(floor, m, config)
+        (rows if planned else failures).append(row)
+    return summarize(rows, failures, config.planner_keys)
 
 
 def evaluation_table(ev: Evaluation) -> str:
