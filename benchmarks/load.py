@@ -178,7 +178,7 @@ def main(argv: list[str] | None = None) -> int:
     cmd = [sys.executable, "-m", "bimnav.cli", "serve", "--models-dir", str(folder), "--port", str(port),
            "--log-level", "warning", "--plan-threads", str(args.plan_threads),
            "--max-plans-per-model", str(max(args.clients, 4))]
-    log = open(folder / "server.log", "w+")  # noqa: SIM115  (the server writes to it until the end)
+    log = open(folder / "server.log", "w+")
     server = subprocess.Popen(cmd, env=env, stderr=log, stdout=log, text=True)
     url = f"http://127.0.0.1:{port}"
     try:

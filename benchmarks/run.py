@@ -17,11 +17,11 @@ import statistics
 import sys
 import time
 
-from .grids import Case, benchmark_cases
+from . import targets as T
 from .fields import bench_fields
+from .grids import Case, benchmark_cases
 from .planners import PLANNERS, inputs_for
 from .probes import first_call_costs, peak_memory
-from . import targets as T
 
 RATIOS = [
     ("astar-unit", "pyastar2d", "A* (pyastar2d model) / pyastar2d", 1.0),

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy import ndimage
-
 from benchmarks.grids import DOOR_WIDTH, benchmark_cases, corner_mission, largest_region, office_floor, random_obstacles
 from benchmarks.planners import grid_graph
+from scipy import ndimage
+
 from bimnav.search import astar
 
 

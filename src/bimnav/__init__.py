@@ -16,10 +16,8 @@ or the whole mission in one call, as every command runs it::
 """
 
 from . import _jit  # noqa: F401  (numba cache directory, before anything compiles)
-
-from ._version import __version__  # noqa: E402
-
-from .errors import (  # noqa: E402
+from ._version import __version__
+from .errors import (
     AssessorError,
     BimnavError,
     InputError,
@@ -30,13 +28,13 @@ from .errors import (  # noqa: E402
     StoreyError,
     UnsupportedFormatError,
 )
-from .fields import FieldParams  # noqa: E402
-from .floorplan import Band, floorplan  # noqa: E402
-from .grid import Grid  # noqa: E402
-from .io import load  # noqa: E402
-from .mission import Floor, LiveMap, MissionConfig, MissionResult, Plan, SearchParams, plan, prepare_floor, run_mission  # noqa: E402
-from .scene import Family, Scene, SceneObject, Storey  # noqa: E402
-from .mission.route import RouteResult, run_route  # noqa: E402  (routes across storeys: docs/multistorey.md)
+from .fields import FieldParams
+from .floorplan import Band, floorplan
+from .grid import Grid
+from .io import load
+from .mission import Floor, LiveMap, MissionConfig, MissionResult, Plan, SearchParams, plan, prepare_floor, run_mission
+from .mission.route import RouteResult, run_route
+from .scene import Family, Scene, SceneObject, Storey
 
 
 def assess(families, assessor: str = "rules", **options):
@@ -47,6 +45,7 @@ def assess(families, assessor: str = "rules", **options):
 
 
 __all__ = [
+    "__version__",
     "RouteResult", "run_route", "AssessorError", "BimnavError", "InputError", "MissionError", "NoPathError", "OutputError",
     "ResourceLimitError", "StoreyError", "UnsupportedFormatError", "FieldParams", "Band", "floorplan", "Grid",
     "load", "Floor", "LiveMap", "MissionConfig", "MissionResult", "Plan", "SearchParams", "plan", "prepare_floor", "run_mission", "Family", "Scene", "SceneObject", "Storey", "assess",

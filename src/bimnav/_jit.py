@@ -72,7 +72,7 @@ def _pickle_ok(path: str) -> bool:
             for _op, _arg, _pos in pickletools.genops(stream):
                 pass
             count += 1
-    except Exception:  # noqa: BLE001 - any failure to parse means a bad file
+    except Exception:
         return False
     return count == (2 if path.endswith(".nbi") else 1)
 

@@ -46,8 +46,8 @@ def fork_run(args: list[str], log: Path) -> int:
             os.dup2(fd, 1)
             os.dup2(fd, 2)
             # pytest's capture replaced sys.stdout/stderr: write to the real descriptors instead
-            sys.stdout = open(1, "w", closefd=False)  # noqa: SIM115
-            sys.stderr = open(2, "w", closefd=False)  # noqa: SIM115
+            sys.stdout = open(1, "w", closefd=False)
+            sys.stderr = open(2, "w", closefd=False)
             signal.signal(signal.SIGTERM, signal.SIG_DFL)
             from bimnav.cli import main
 

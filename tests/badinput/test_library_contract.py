@@ -51,7 +51,7 @@ def test_shared_settings_are_frozen(statement):
     names = {"plan": bimnav.plan(g, (0.5, 1.0), (3.5, 1.0), planner="mha", robot_radius=0.0),
              "config": bimnav.MissionConfig()}
     with pytest.raises(InputError, match="frozen"):
-        exec(statement, {}, names)  # noqa: S102 - the statements are the test's own
+        exec(statement, {}, names)
     again = bimnav.plan(g, (0.5, 1.0), (3.5, 1.0), planner="mha", robot_radius=0.0)
     assert again.fields.params.k_rep == bimnav.FieldParams().k_rep == 1.0
 

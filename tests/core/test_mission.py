@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 import bimnav
-from bimnav.mission import COMPARE_PLANNERS, MissionConfig, PLANNERS, SearchParams, plan_floor, prepare_floor
 from bimnav.errors import InputError, MissionError, NoPathError
 from bimnav.fields import FieldParams
 from bimnav.io.scene_json import parse_scene
+from bimnav.mission import COMPARE_PLANNERS, PLANNERS, SearchParams
 
 CORRIDOR = Path(bimnav.__file__).parent / "examples" / "corridor.json"
 DANGERS = {"Grinder": 0.9, "Other Robot": 0.8, "Chair-Breuer": 0.5, "Basic Wall:Interior Partition": 0.2,

@@ -8,9 +8,9 @@ from pathlib import Path
 import ifcopenshell
 import pytest
 import trimesh
+from suite_plan import world_meshes
 
 from bimnav.examples import example_path, load_missions
-from suite_plan import world_meshes
 
 
 @dataclass

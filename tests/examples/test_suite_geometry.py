@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 import shapely
 from shapely.geometry import Point, box
-
 from suite_plan import angle_between_axes, oriented_rectangle, outline, plan_cut
 
 

@@ -14,9 +14,6 @@ import pytest
 import scipy.ndimage as ndi
 import shapely
 from shapely.geometry import LineString, Point, Polygon
-
-from bimnav.examples import load_missions_document
-
 from suite_plan import (
     angle_between_axes,
     band_footprint,
@@ -28,6 +25,8 @@ from suite_plan import (
     plan_cut,
     rasterise,
 )
+
+from bimnav.examples import load_missions_document
 
 RESOLUTION = 0.05
 EXTENT = (0.0, 0.0, 12.0, 9.0)

@@ -10,9 +10,9 @@ import shapely
 from shapely.geometry import Point, shape
 
 import bimnav
+from bimnav.export.geojson import cells_geometry
 from bimnav.export.mission import export_floor, export_mission
 from bimnav.grid import Grid
-from bimnav.export.geojson import cells_geometry
 
 
 def test_cells_geometry_matches_the_cells(tmp_path):

@@ -12,11 +12,10 @@ from nav2_reference import keepout_cost, load_map, read_pgm, speed_limit, yaw_of
 from scipy import ndimage
 
 import bimnav
-from bimnav.export.mission import export_floor, export_mission
-from bimnav.fields import FieldParams
-from bimnav.grid import Grid
 from bimnav.export import nav2
-from bimnav.fields import object_coefficients
+from bimnav.export.mission import export_floor, export_mission
+from bimnav.fields import FieldParams, object_coefficients
+from bimnav.grid import Grid
 
 FLOOR_FILES = {"map.yaml", "map.pgm", "danger_mask.yaml", "danger_mask.pgm", "filter_info.yaml",
                "costmap_filters.yaml", "objects.geojson"}

@@ -161,9 +161,9 @@ def test_windows_block_repel_are_assessed_and_drawn(built, tmp_path):
     assert all(o.id in coefficients for o in windows)  # they repel
     families = {f.key for f in scene.families()}
     assert {"Window low", "Window high", "Glazing"} <= families  # they are assessed
-    from bimnav.report.figures import WINDOW_COLOUR, floorplan_figure
-
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from bimnav.report.figures import WINDOW_COLOUR, floorplan_figure
 
     fig = floorplan_figure(grid)
     FigureCanvasAgg(fig).draw()

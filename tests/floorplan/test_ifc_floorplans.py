@@ -15,8 +15,8 @@ from scipy import ndimage
 
 from bimnav.cli import main
 from bimnav.errors import InputError, StoreyError
-from bimnav.floorplan.build import Band, floorplan
 from bimnav.floorplan import clearance_map, configuration_space
+from bimnav.floorplan.build import Band, floorplan
 from bimnav.geometry.rasterize import rasterize
 from bimnav.geometry.section import plan_footprint
 from bimnav.io.ifc import load_ifc

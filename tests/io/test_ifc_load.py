@@ -17,8 +17,6 @@ from bimnav.errors import InputError
 from bimnav.io import load
 from bimnav.io.ifc import load_ifc
 
-
-
 STOREYS = {
     "fzk": [("Erdgeschoss", 0.0), ("Dachgeschoss", 2.7)],
     "duplex": [("T/FDN", -1.25), ("Level 1", 0.0), ("Level 2", 3.1), ("Roof", 6.0)],

@@ -19,9 +19,7 @@ import urllib.request
 from pathlib import Path
 
 import pytest
-
 from danger_helpers import unavailable
-
 
 SERVER_WAIT_S = 180.0
 MODEL_ALIAS = "smollm2-135m"

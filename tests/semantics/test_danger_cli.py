@@ -6,13 +6,12 @@ import argparse
 import json
 
 import pytest
+from danger_helpers import ScriptedEndpoint, closed_port_url, fam
 
 from bimnav.cli import main
 from bimnav.cli.assess import add_assessor_options
 from bimnav.cli.common import mission_config
 from bimnav.mission import assess_families
-
-from danger_helpers import ScriptedEndpoint, closed_port_url, fam
 
 
 @pytest.fixture

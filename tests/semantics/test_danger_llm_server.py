@@ -8,13 +8,12 @@ import json
 import warnings
 
 import pytest
+from danger_helpers import closed_port_url, fam
 
 from bimnav.semantics import assess, hazard_floor
 from bimnav.semantics.openai_backend import OpenAIAssessor
 from bimnav.semantics.parse import read_answer
 from bimnav.semantics.prompt import build_messages, family_ids
-
-from danger_helpers import closed_port_url, fam
 
 pytestmark = [pytest.mark.llm, pytest.mark.slow]
 

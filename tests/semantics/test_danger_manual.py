@@ -6,11 +6,10 @@ import json
 import warnings
 
 import pytest
+from danger_helpers import fam
 
 from bimnav.errors import InputError
 from bimnav.semantics import AssessorWarning, assess, load_manual
-
-from danger_helpers import fam
 
 FAMS = [fam("Chair"), fam("Grinder"), fam("Basic Wall:Interior - Partition", "IfcWall", 12)]
 

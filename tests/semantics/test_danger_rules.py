@@ -8,13 +8,12 @@ from collections import OrderedDict
 import ifcopenshell
 import ifcopenshell.util.element as ifc_element
 import pytest
+from danger_helpers import fam
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from bimnav.semantics import assess, hazard_floor, match_family
 from bimnav.semantics.rules import fold_text, ifc_ancestors, taxonomy
-
-from danger_helpers import fam
 
 STRUCTURE_CLASSES = ("IfcWall", "IfcCurtainWall", "IfcColumn", "IfcSlab", "IfcRoof", "IfcCovering", "IfcFooting",
                      "IfcBeam", "IfcMember", "IfcPlate", "IfcWindow", "IfcDoor", "IfcRailing")

@@ -105,7 +105,7 @@ def read_rows(out: str | Path) -> list[dict[str, Any]]:
 
         try:
             rows.extend(pq.read_table(out).to_pylist())
-        except Exception as exc:  # noqa: BLE001 - pyarrow raises several types for a bad file
+        except Exception as exc:
             raise InputError(f"cannot read the existing output {out} to resume: {exc}",
                              "delete it, or pick another --out") from None
     rows.extend(_read_journal(journal_path(out)))

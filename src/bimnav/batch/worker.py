@@ -172,7 +172,7 @@ def run_task(task: dict[str, Any]) -> list[dict[str, Any]]:
         task = {**task, "resolved": mission, "storey": floor.grid.storey}
     except BimnavError as exc:
         return [{**_base_row(task), "planner": k, "status": "failed", "error": str(exc)} for k in keys]
-    except Exception as exc:  # noqa: BLE001 - a bug in one mission must not end the batch
+    except Exception as exc:
         line = traceback.format_exception_only(type(exc), exc)[-1].strip()
         return [{**_base_row(task), "planner": k, "status": "error", "error": line} for k in keys]
     rows = []
@@ -188,7 +188,7 @@ def run_task(task: dict[str, Any]) -> list[dict[str, Any]]:
             row.update(status="failed", error=str(exc), time_s=_rounded(time.perf_counter() - t0))
             rows.append(row)
             continue
-        except Exception as exc:  # noqa: BLE001
+        except Exception as exc:
             row.update(status="error", error=traceback.format_exception_only(type(exc), exc)[-1].strip())
             rows.append(row)
             continue

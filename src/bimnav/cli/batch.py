@@ -37,7 +37,7 @@ def add_scheduler_options(p: argparse.ArgumentParser, default: str) -> None:
 def _scheduler(text: str) -> str:
     try:
         return check_scheduler(text)
-    except Exception as exc:  # noqa: BLE001 - argparse wants ArgumentTypeError
+    except Exception as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 

@@ -10,8 +10,14 @@ from ..mission import PAPER_PLANNERS, plan_floor
 from ..mission.compare import ratios, results_table
 from ..mission.run import MissionResult
 from ..report.write import write_outputs
-from .common import (add_model_options, add_output_options, add_planner_options, mission_config, print_plan_warnings,
-                     progress_printer)
+from .common import (
+    add_model_options,
+    add_output_options,
+    add_planner_options,
+    mission_config,
+    print_plan_warnings,
+    progress_printer,
+)
 from .mission import prepare, print_families
 
 

@@ -9,8 +9,7 @@ from .._files import staged_output, write_json, write_text
 from ..errors import InputError
 from ..mission import PLANNERS
 from ..mission.evaluate import DEFAULT_EVALUATED, evaluate, evaluation_table
-from .common import (add_model_options, add_planner_options, add_robot_option, mission_config,
-                     progress_printer)
+from .common import add_model_options, add_planner_options, add_robot_option, mission_config, progress_printer
 from .compare import parse_planners, with_budget
 from .mission import prepare
 

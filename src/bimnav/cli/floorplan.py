@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 
 from ..grid import Grid
-from ..scene import Scene
 from ..mission import cut_floor, load_model
+from ..scene import Scene
 from .common import add_model_options, mission_config, progress_printer
 
 
@@ -56,8 +56,8 @@ def write_floorplan(out: str | Path, scene: Scene, grid: Grid, title: str) -> di
 
 
 def _write_floorplan_files(folder: Path, scene: Scene, grid: Grid, title: str) -> dict[str, Path]:
-    from ..report.figures import floorplan_figure, save
     from .._files import atomic_path, write_json
+    from ..report.figures import floorplan_figure, save
 
     npz = folder / "floorplan.npz"
     with atomic_path(npz) as tmp, open(tmp, "wb") as fh:

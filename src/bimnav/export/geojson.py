@@ -16,8 +16,8 @@ import numpy as np
 import shapely
 from shapely.geometry import mapping
 
-from ..grid import Grid
 from .._files import write_text
+from ..grid import Grid
 
 FRAME = {"frame_id": "map", "units": "m", "note": "local map-frame metres, not WGS84"}
 DIGITS = 6

@@ -33,10 +33,10 @@ from typing import Any
 import numpy as np
 import yaml
 
+from .._files import atomic_path, write_json, write_text
 from ..errors import InputError, OutputError
 from ..fields import FieldParams, emitter_labels, repulsive_potential
 from ..grid import Grid
-from .._files import atomic_path, write_json, write_text
 
 FREE_PIXEL = 254
 OCCUPIED_PIXEL = 0

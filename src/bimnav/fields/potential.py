@@ -10,15 +10,14 @@ import numpy as np
 from pydantic import Field
 
 from .._settings import Settings
-
-#: Smallest decay length accepted (metres): below it exp(-D/lambda) underflows to 0 one cell
-#: away and 0/0 at contact, and the field would carry no information.
-MIN_DECAY_M = 1e-3
-
 from ..search.geodesic import MAX_DENSITY
 from .attractive import Attraction, goal_distance, walking_distance
 from .repulsive import repulsive_field
 from .smoothing import smooth
+
+#: Smallest decay length accepted (metres): below it exp(-D/lambda) underflows to 0 one cell
+#: away and 0/0 at contact, and the field would carry no information.
+MIN_DECAY_M = 1e-3
 
 
 class FieldParams(Settings):

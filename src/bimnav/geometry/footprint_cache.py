@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 import shapely
 
-from ..scene import Mesh
 from .._cache import cache_folder, read_entry, reject_entry, write_entry
+from ..scene import Mesh
 
 FORMAT_VERSION = 2
 

@@ -42,8 +42,16 @@ import shapely
 from ..errors import InputError, UnsupportedFormatError
 from ..scene import Mesh, Scene, SceneObject, Storey
 from . import ifc_cache
-from .ifc_roles import (DEFAULT_EXCLUDED, DEFAULT_INCLUDED, classification_of, family_of, opening_role,
-                        predefined_type, role_of, storey_of)
+from .ifc_roles import (
+    DEFAULT_EXCLUDED,
+    DEFAULT_INCLUDED,
+    classification_of,
+    family_of,
+    opening_role,
+    predefined_type,
+    role_of,
+    storey_of,
+)
 
 #: Schemas read (IfcOpenShell also opens IFC4X3_ADD2; its element classes map the same way).
 SUPPORTED_SCHEMAS = ("IFC2X3", "IFC4", "IFC4X3")
@@ -252,7 +260,7 @@ def _unit_scale(model) -> float:
 
     try:
         return float(ifcopenshell.util.unit.calculate_unit_scale(model))
-    except Exception:  # noqa: BLE001 - a file without units is in metres by IFC's default
+    except Exception:
         return 1.0
 
 
@@ -466,7 +474,7 @@ def element_properties(element) -> dict[str, Any]:
             out[f"Attributes.{attr}"] = _jsonable(value)
     try:
         psets = ifc_element.get_psets(element)
-    except Exception:  # noqa: BLE001 - broken property sets must not stop the load
+    except Exception:
         psets = {}
     for pset, props in psets.items():
         for prop, value in props.items():
@@ -516,7 +524,7 @@ def _placement_z(storey, unit: float) -> float | None:
         return None
     try:
         return float(ifcopenshell.util.placement.get_local_placement(storey.ObjectPlacement)[2, 3]) * unit
-    except Exception:  # noqa: BLE001 - unusual placements: fall back to the attribute
+    except Exception:
         return None
 
 

@@ -217,7 +217,7 @@ def classification_of(element: ifcopenshell.entity_instance) -> tuple[str, ...]:
 
     try:
         refs = ifc_class.get_references(element, should_inherit=True)
-    except Exception:  # noqa: BLE001 - broken classification relations must not stop the load
+    except Exception:
         return ()
     out = []
     for ref in refs:
@@ -225,7 +225,7 @@ def classification_of(element: ifcopenshell.entity_instance) -> tuple[str, ...]:
         try:
             source = ifc_class.get_classification(ref)
             system = getattr(source, "Name", None) if source is not None else None
-        except Exception:  # noqa: BLE001
+        except Exception:
             system = None
         ident = getattr(ref, "Identification", None) or getattr(ref, "ItemReference", None) or ""
         label = " ".join(x for x in (str(ident), getattr(ref, "Name", None) or "") if x)

@@ -117,7 +117,7 @@ def _read_parts(path: Path) -> list[tuple[str, np.ndarray, np.ndarray]]:
             loaded = trimesh.load(str(path), force="scene", split_groups=True, group_material=False)
         else:
             loaded = trimesh.load(str(path), force="scene")
-    except Exception as exc:  # noqa: BLE001 - trimesh raises many types for bad files
+    except Exception as exc:
         reason = str(exc).split("\n")[0][:120] or type(exc).__name__
         raise InputError(f"{path.name} is not a readable mesh file ({reason})",
                          "export it again as glTF 2.0 (.glb)") from None

@@ -208,7 +208,7 @@ def evaluation_table(ev: Evaluation) -> str:
     names = ("length ratio", "ADO ratio", "exposure ratio", "hazard-clearance gain (m)")
     head = f"{'Planner':<30} {'vs':<8}" + "".join(f" {n:>26}" for n in names)
     lines = [head, "-" * len(head)]
-    for name, s in ev.planners.items():
+    for s in ev.planners.values():
         lines.append(f"{s['label']:<30} {'A*':<8}" + "".join(f" {fmt(s[c]):>26}" for c in cols))
         if "vs_nav2" in s:
             lines.append(f"{'':<30} {'nav2':<8}" + "".join(f" {fmt(s['vs_nav2'][c]):>26}" for c in cols))

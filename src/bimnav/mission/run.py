@@ -17,15 +17,14 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ..floorplan import Band, clearance_map, configuration_space, floorplan
+from ..fields import object_coefficients
+from ..floorplan import Band, clearance_map, configuration_space, floorplan, mission_cells
 from ..grid import Grid
 from ..io import load
+from ..metrics import exposure_field
 from ..scene import Family, Scene
 from ..semantics import AssessorWarning, Danger, assess
 from .config import MissionConfig
-from ..fields import object_coefficients
-from ..floorplan import mission_cells
-from ..metrics import exposure_field
 from .plan import Plan, plan
 from .registry import planner_spec
 from .safety import KeepOut, keep_out_constraint, object_margins

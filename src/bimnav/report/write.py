@@ -8,13 +8,13 @@ from typing import Any
 
 import numpy as np
 
+from .._files import moved, staged_output, write_json, write_text
 from .._version import __version__
 from ..grid import Grid
 from ..mission import MissionResult, Plan
 from ..mission.route import RouteResult
 from .explain import explain
 from .figures import field_figure, plan_figure, save
-from .._files import moved, staged_output, write_json, write_text
 
 TIME_KEYS = ("time_s", "search_time_s")
 
@@ -218,9 +218,15 @@ def write_route_outputs(out_dir: str | Path, route: RouteResult) -> dict[str, Pa
 
     The Nav2 export (``config.outputs.exports``) writes one folder per storey under
     ``nav2/<storey>/`` (map, danger mask, the leg's path) and ``nav2/transitions.yaml``, the
-    lift, ramp and stair landings as waypoints (x, y, z, storey).
+    lift, ramp and stair landings as waypoints (x, y, z, storey). Staged like
+    :func:`write_outputs`: the set moves in whole, the report last.
     """
-    out = ensure_dir(out_dir)
+    with staged_output(out_dir) as stage:
+        files = _write_route(stage, route)
+    return moved(files, stage, out_dir)
+
+
+def _write_route(out: Path, route: RouteResult) -> dict[str, Path]:
     files: dict[str, Path] = {}
     config = route.config
     if "nav2" in config.outputs.exports:
@@ -249,13 +255,14 @@ def write_route_outputs(out_dir: str | Path, route: RouteResult) -> dict[str, Pa
 def _route_nav2(out: Path, route: RouteResult) -> dict[str, Path]:
     import yaml
 
-    from ..export.mission import export_mission
+    from ..export.mission import write_mission_files
 
     files: dict[str, Path] = {}
-    ensure_dir(out)
+    out.mkdir(parents=True, exist_ok=True)
     for k, leg in enumerate(route.legs):
         sub = out / (_slug(leg.storey) + (f"_{k}" if [x.storey for x in route.legs].count(leg.storey) > 1 else ""))
-        for key, path in export_mission(sub, leg.floor.grid, leg.chosen, leg.floor.danger_rows, leg.floor.danger_of,
+        sub.mkdir(parents=True, exist_ok=True)
+        for key, path in write_mission_files(sub, leg.floor.grid, leg.chosen, leg.floor.danger_rows, leg.floor.danger_of,
                                         route.config.fields).items():
             files[f"{sub.name}/{key}"] = path
     points = []

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 from .. import _jit  # noqa: F401  (numba cache directory, before numba is imported)
 from .astar import astar
+from .budget import BudgetResult, budget_astar, path_exposure, tradeoff_sweep
 from .costaware import cost_astar
 from .geodesic import geodesic_distance
 from .mhastar import mhastar
 from .result import SearchResult, path_length
-from .budget import BudgetResult, budget_astar, path_exposure, tradeoff_sweep
 
 __all__ = ["BudgetResult", "SearchResult", "budget_astar", "path_exposure", "tradeoff_sweep", "astar", "cost_astar", "geodesic_distance", "mhastar", "path_length"]

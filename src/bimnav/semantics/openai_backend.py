@@ -395,7 +395,7 @@ class OpenAIAssessor(ChunkedRater):
                             raise _TimedOut()
                         parts.append(part)
                     result["ok"] = (resp.status_code, b"".join(parts))
-            except BaseException as exc:  # noqa: BLE001  (handed to the caller's thread, re-raised there)
+            except BaseException as exc:
                 result["error"] = exc
 
         thread = threading.Thread(target=work, name="bimnav-llm-request", daemon=True)

@@ -124,7 +124,7 @@ class _Item(BaseModel):
     @classmethod
     def _family_text(cls, v: Any) -> str:
         if not isinstance(v, (str, int, float)) or isinstance(v, bool):
-            raise ValueError("family must be a string")  # noqa: TRY004  (pydantic wants ValueError)
+            raise ValueError("family must be a string")
         return str(v)
 
 

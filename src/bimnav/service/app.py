@@ -180,7 +180,7 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
     bearer = HTTPBearer(auto_error=False, description="a token from --tokens FILE or $BIMNAV_TOKEN")
 
     def scope(kind: str) -> Callable:
-        def dependency(request: Request, _: Any = Depends(bearer)) -> None:  # noqa: B008  (FastAPI's idiom)
+        def dependency(request: Request, _: Any = Depends(bearer)) -> None:
             check(request.headers.get("authorization"), tokens, kind)
         return dependency
 
