@@ -574,6 +574,7 @@ class LiveMap:
             fp = cfg.fields if spec.smoothing else cfg.fields.model_copy(update={"smoothing_sigma_m": 0.0})
             p = plan(state.grid, start, goal, planner=spec, robot_radius=cfg.robot.radius_m, field_params=cfg.fields,
                      search_params=cfg.search, traversable=state.traversable, clearance=state.clearance,
+                     dangers=state.dangers, safety=cfg.safety, nav2=cfg.nav2,
                      coefficients=state.coefficients(field_key(spec, fp)),
                      fields_source=lambda s, f, g: self._fields(state, s, f, g, cfg.search.allow_corner_cutting))
             p.metrics["scene_version"] = state.version

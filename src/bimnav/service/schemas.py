@@ -66,7 +66,9 @@ class PlanRequest(_Body):
     planner: str | None = Field(None, description="astar, mha, mha_smoothed, mha_unsmoothed or cost (default: the config's)")
     baseline: bool = Field(True, description="also run naive A* to compare against (the explanation uses it)")
     robot_radius: float | None = Field(None, ge=0, le=10, allow_inf_nan=False, description="metres")
-    keep_out: float | None = Field(None, ge=0, le=100, allow_inf_nan=False, description="metres kept from dangerous objects (needs a build with the safety settings)")
+    keep_out: dict[float, float] | list[tuple[float, float]] | None = Field(
+        None, description="keep-out rules as the CLI's --keep-out: {danger threshold: metres from the robot's body}; "
+                          "{} turns the default margins off")
     max_detour: float | None = Field(None, ge=0, le=100, allow_inf_nan=False, description="longest detour accepted, fraction of the shortest path (needs a build with the safety settings)")
     fields: dict[str, Any] | None = Field(None, description="potential-field settings (FieldParams: k_rep, decay_m, smoothing_sigma_m, ...)")
     search: dict[str, Any] | None = Field(None, description="search settings (SearchParams: w1, w2, alpha, heuristic, anchor, max_expansions, time_budget_s, ...)")
