@@ -34,7 +34,6 @@ from ..geometry.rasterize import MAX_CELLS
 from ..grid import NO_OBJECT, Grid
 from ..scene import Scene, SceneObject
 
-Image.MAX_IMAGE_PIXELS = MAX_CELLS  # refuse decompression bombs before decoding
 
 
 class MapYaml(BaseModel):
