@@ -31,7 +31,7 @@ def cache_folder(kind: str) -> Path:
     return Path(platformdirs.user_cache_dir("bimnav", appauthor=False)) / kind
 
 
-def write_atomic(path: Path, write: Callable[[IO[bytes]], None]) -> bool:
+def write_atomic(path: Path, write: Callable[[IO[bytes]], object]) -> bool:
     """Write a cache entry through a temporary file renamed into place.
 
     Returns False (and leaves nothing behind) when the folder cannot be written: a cache that

@@ -165,7 +165,7 @@ class BoundedLoader(yaml.SafeLoader):
 
     _depth = 0
 
-    def compose_node(self, parent, index):  # type: ignore[override]
+    def compose_node(self, parent, index):
         if self.check_event(yaml.AliasEvent):
             event = self.peek_event()
             raise _Refused(f"uses the YAML alias *{event.anchor} at line {event.start_mark.line + 1}; "

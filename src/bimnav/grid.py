@@ -61,7 +61,7 @@ class Grid:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.walkable.shape  # type: ignore[return-value]
+        return self.walkable.shape
 
     @property
     def extent(self) -> tuple[float, float, float, float]:

@@ -73,7 +73,7 @@ def journal_path(out: Path) -> Path:
 
 
 def _read_journal(path: Path) -> list[dict[str, Any]]:
-    rows = []
+    rows: list[dict[str, Any]] = []
     if not path.exists():
         return rows
     with path.open(encoding="utf-8") as fh:

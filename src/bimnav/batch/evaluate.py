@@ -33,7 +33,8 @@ def evaluate_on(model: str | Path, config: MissionConfig, *, missions: int = 20,
     got: dict[int, list[dict[str, Any]]] = {}
     run_tasks(tasks, scheduler=scheduler, workers=workers, client=client,
               on_rows=lambda task, rows: got.__setitem__(task["mission"], rows))
-    rows, failures = [], []
+    rows: list[dict[str, Any]] = []
+    failures: list[dict[str, Any]] = []
     storey = next((r["storey"] for k in sorted(got) for r in got[k]), config.floor.storey)
     for k in sorted(got):
         for r in got[k]:

@@ -21,7 +21,7 @@ The file (see docs/batch.md)::
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -153,7 +153,7 @@ def read_jobs(path: str | Path) -> list[dict[str, Any]]:
     return jobs
 
 
-def expand_jobs(jobs: list[Mapping[str, Any]], names: Mapping[str, tuple[str | None, str]] | None = None,
+def expand_jobs(jobs: Sequence[Mapping[str, Any]], names: Mapping[str, tuple[str | None, str]] | None = None,
                 base: MissionConfig | None = None) -> list[dict[str, Any]]:
     """One task per mission of every job (what :func:`bimnav.batch.worker.run_task` takes).
 

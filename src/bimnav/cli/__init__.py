@@ -26,7 +26,7 @@ _NEGATIVE_POINT = re.compile(r"-\s*[\d.]+(e-?\d+)?\s*,\s*-?\s*[\d.]+(e-?\d+)?", 
 class OneLineParser(argparse.ArgumentParser):
     """An argument parser whose usage errors are one line (plus exit code 2), like every other error."""
 
-    def error(self, message: str):  # type: ignore[override]
+    def error(self, message: str):
         self.exit(2, f"bimnav: error: {message} (see '{self.prog} --help')\n")
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from ..errors import StoreyError
 from ..scene import Scene, Storey
 
@@ -28,9 +30,10 @@ def select_storey(scene: Scene, storey: str | float | None = None) -> Storey | N
         except ValueError:
             names = ", ".join(repr(s.name) for s in scene.storeys)
             raise StoreyError(f"no storey named {storey!r}", f"the model has {names}") from None
-    known = [s for s in scene.storeys if s.elevation_m is not None]
-    best = min(known, key=lambda s: abs(s.elevation_m - storey), default=None)
-    if best is None or abs(best.elevation_m - storey) > 0.5:
+    target = float(storey)
+    known = [(abs(s.elevation_m - target), s) for s in scene.storeys if s.elevation_m is not None]
+    off, best = min(known, key=lambda ds: ds[0], default=(math.inf, None))
+    if best is None or off > 0.5:
         levels = ", ".join(f"{s.name!r} @ {s.elevation_m}" for s in scene.storeys)
         raise StoreyError(f"no storey at elevation {storey} m", f"the model has {levels}")
     return best
@@ -52,7 +55,8 @@ def floor_height(scene: Scene, storey: Storey | None) -> float:
     if storey is not None and storey.elevation_m is not None:
         return float(storey.elevation_m)
     objects = scene.on_storey(storey.name if storey else None)
-    bottoms, tops = [], []
+    bottoms: list[float] = []
+    tops: list[float] = []
     for o in objects:
         if o.role not in ("space", "slab"):
             continue

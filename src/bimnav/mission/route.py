@@ -485,8 +485,10 @@ def _leg(floors: dict[str, Floor], at: dict[Any, tuple[str, tuple[int, int]]], a
          config: MissionConfig, elevation: dict[str, float], chosen_key: str, say: Progress) -> Leg:
     storey = at[a][0]
     fl = floors[storey]
-    a_xy = tuple(float(v) for v in fl.grid.cell_to_world(at[a][1]))
-    b_xy = tuple(float(v) for v in fl.grid.cell_to_world(at[b][1]))
+    ax, ay = fl.grid.cell_to_world(at[a][1])
+    bx, by = fl.grid.cell_to_world(at[b][1])
+    a_xy = (float(ax), float(ay))
+    b_xy = (float(bx), float(by))
     say(f"storey {storey!r}: planning {a_xy} -> {b_xy}")
     plans = plan_floor(fl, a_xy, b_xy, fl.config.with_(planners=config.planners, baseline=config.baseline))
     return Leg(storey=storey, elevation_m=float(elevation.get(storey, 0.0)), floor=fl, start=a_xy, goal=b_xy,

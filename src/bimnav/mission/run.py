@@ -71,7 +71,8 @@ class Floor:
     @property
     def family_margins(self) -> dict[str, float]:
         """``{family: keep_out_m}`` of the families whose danger record sets one (manual danger file)."""
-        return {d.family: float(d.keep_out_m) for d in self.dangers if getattr(d, "keep_out_m", None) is not None}
+        return {d.family: float(keep_out) for d in self.dangers
+                if (keep_out := getattr(d, "keep_out_m", None)) is not None}
 
     def exposure_field(self) -> np.ndarray:
         """The exposure field of this floor (computed once)."""

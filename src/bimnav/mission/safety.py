@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -204,7 +205,7 @@ def _zone(m: Margin, radius: float, margin: float) -> np.ndarray:
 
 
 def _region(traversable: np.ndarray, margins: Sequence[Margin], radius: float, values: Mapping[int, float],
-            skip: set[int] = frozenset()) -> np.ndarray:
+            skip: AbstractSet[int] = frozenset()) -> np.ndarray:
     k = traversable.copy()
     for m in margins:
         if m.obj_id in skip:

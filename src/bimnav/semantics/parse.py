@@ -233,6 +233,7 @@ def _collect(items: Iterable[_Item], family_keys: Sequence[str], raw: str, metho
             out.invalid.append(key)
             out.problems[key] = problem
             continue
+        assert value is not None  # a value that is not a number always sets a problem
         out.ratings[key] = Rating(danger=value[0], reason=_clean_reason(it.reason), raw=raw, evidence="llm")
     return out
 

@@ -179,7 +179,7 @@ def _load(rules_text: str, lexicons: dict[str, str]) -> Taxonomy:
                 words = _phrase_words(str(w)) if len(str(w)) > 1 else (str(w),)
                 add(words, Entry(" ".join(words), kind, None, langs))
     add(("&",), Entry("&", "conj"))
-    words = frozenset(w for p in phrases for w in p)
+    all_words = frozenset(w for p in phrases for w in p)
     content = frozenset(w for p, e in phrases.items() if e.kind in ("noun", "adj", "generic") for w in p)
     fuzzy: dict[str, list[str]] = {}
     for p, e in phrases.items():
@@ -192,7 +192,7 @@ def _load(rules_text: str, lexicons: dict[str, str]) -> Taxonomy:
                     codes=tuple(sorted(((str(k), str(v)) for k, v in data.get("codes", {}).items()),
                                        key=lambda kv: -len(kv[0]))),
                     psets={k: float(v) for k, v in data.get("psets", {}).items()}, context=ctx,
-                    phrases=phrases, words=words, content=content, tails=tails, prefixes=prefixes,
+                    phrases=phrases, words=all_words, content=content, tails=tails, prefixes=prefixes,
                     fuzzy={k: tuple(sorted(v)) for k, v in fuzzy.items()}, head_first=frozenset(head_first),
                     _by_id=by_id)
 
@@ -392,7 +392,8 @@ def _conjunct_head(conj: list[Unit], withs: list[Unit], markers: list[Unit]) -> 
         live, withs = [u for u in withs if _is_noun(u)], []
     head = live[0] if _lang_head_first(conj) else live[-1]
     cat = tax.by_id(head.entry.category or "marker")
-    value, raised = cat.danger, []
+    value = cat.danger
+    raised: list[str] = []
     idx = conj.index(head) if head in conj else -1
     for j, u in enumerate(conj):
         if u is head or u.neg:
@@ -458,7 +459,9 @@ def read_text(text: str, *, first_clause: bool = True) -> Reading:
     markers: list[Unit] = []
     hazards: list[tuple[Category, Unit, bool]] = []
     for seg_units in by_seg.values():
-        mode, conjs, withs, pending_neg = "np", [[]], [], False
+        mode, pending_neg = "np", False
+        conjs: list[list[Unit]] = [[]]
+        withs: list[Unit] = []
         for u in seg_units:
             k = u.kind
             if k == "with":
@@ -752,7 +755,9 @@ def hazard_floor(family: Family) -> tuple[float, str] | None:
     True
     """
     m = match_family(family)
-    return (m.floor, m.floor_category) if m.floor is not None else None
+    if m.floor is None or m.floor_category is None:  # a floor always comes with its category
+        return None
+    return m.floor, m.floor_category
 
 
 def family_text(family: Family) -> str:

@@ -273,7 +273,7 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
                 cfg = store.mission_config(e, req.storey, **sections)
                 live = store.live(e, cfg)
                 keys = [config.baseline] if req.baseline and config.baseline and config.baseline != planner else []
-                plans = live.plan_all(tuple(req.start), tuple(req.goal), [*keys, planner], cfg)
+                plans = live.plan_all(req.start, req.goal, [*keys, planner], cfg)
                 return _plan_answer(req, cfg, live, plans, planner)
             finally:
                 store.end_plan(e)
@@ -338,7 +338,7 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
         app.get(f"/v1/models/{{name}}/{kind}", dependencies=[reader], responses=errors, tags=["models"],
                 response_class=Response,
                 summary=f"the storey's {'map' if kind == 'map' else 'danger mask'} for Nav2 (YAML, PGM or PNG)")(
-            floor_file(kind))  # type: ignore[arg-type]
+            floor_file(kind))
 
     return BodyLimit(app, settings.max_body_bytes)  # type: ignore[return-value]
 

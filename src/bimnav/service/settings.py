@@ -5,6 +5,7 @@ from __future__ import annotations
 import ipaddress
 import os
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -53,7 +54,7 @@ def read_tokens(path: str | Path | None, env: dict[str, str] | None = None) -> l
     >>> [t.scope for t in read_tokens(p, env={})]
     ['read']
     """
-    env = os.environ if env is None else env
+    environ: Mapping[str, str] = os.environ if env is None else env
     tokens: list[Token] = []
     if path is not None:
         p = Path(path)
@@ -69,7 +70,7 @@ def read_tokens(path: str | Path | None, env: dict[str, str] | None = None) -> l
             if len(parts) != 2 or parts[1] not in SCOPES:
                 raise InputError(f"{p}:{n}: expected 'TOKEN read' or 'TOKEN write'")
             tokens.append(Token(_checked(parts[0], f"{p}:{n}"), parts[1]))
-    value = env.get(TOKEN_ENV)
+    value = environ.get(TOKEN_ENV)
     if value:
         tokens.append(Token(_checked(value.strip(), TOKEN_ENV), "write"))
     return tokens

@@ -40,7 +40,7 @@ class ModelEntry:
     path: Path
     scene: Scene | None = None
     load_lock: threading.Lock = field(default_factory=threading.Lock)
-    write_lock: threading.Lock = field(default_factory=threading.RLock)
+    write_lock: threading.RLock = field(default_factory=threading.RLock)
     maps: OrderedDict = field(default_factory=OrderedDict)  # key -> LiveMap
     logs: dict[str | None, list[list[dict[str, Any]]]] = field(default_factory=dict)
     running: int = 0
