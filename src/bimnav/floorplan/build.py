@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import shapely
@@ -100,7 +101,7 @@ def check_door_states(scene: Scene, door_states: Mapping[str, str] | None) -> No
     """Raise :class:`InputError` for a door key that matches no door (a typo would silently do nothing)."""
     if not door_states:
         return
-    keys = set()
+    keys: set[str] = set()
     for o in scene.objects:
         if o.role == "door":
             keys.update(k for k in (o.global_id, o.name, o.family) if k)
@@ -143,7 +144,7 @@ def _band_footprints(objects: list[SceneObject], z_lo: float, z_hi: float, use_c
     with_mesh = [i for i in with_mesh if i not in set(overhead)]
     if with_mesh:
         cut = lambda mesh: band_footprint(mesh, z_lo, z_hi)  # noqa: E731
-        meshes = [objects[i].mesh for i in with_mesh]
+        meshes = [m for i in with_mesh if (m := objects[i].mesh) is not None]  # all of them: with_mesh has a mesh
         from ..geometry.footprint_cache import cached_footprints
 
         geoms = cached_footprints(meshes, f"band {z_lo:.6f} {z_hi:.6f} {ALGORITHM_ID}", cut, cache=use_cache)
@@ -405,7 +406,7 @@ def floor_layers(scene: Scene, *, storey: str | float | None = None, resolution:
     if progress:
         progress(f"cutting {len(candidates)} objects at {z_lo:.2f}..{z_hi:.2f} m")
     cut = _band_footprints(candidates, z_lo, z_hi, use_cache=cache)
-    climbable = {}  # host GlobalId -> the passages through it (a low sill is driven over)
+    climbable: dict[str, list[object]] = {}  # host GlobalId -> the passages through it (a low sill is driven over)
     for o, geom in passages:
         host = o.properties.get("Host.GlobalId")
         if host:
@@ -588,7 +589,7 @@ def floor_audit(scene: Scene, storey_name: str | None, blocking: list, passages:
             reasons.setdefault("not used as floor (spaces give the floor)", []).append(o)
         else:
             reasons.setdefault("not used on this floor", []).append(o)
-    audit = {
+    audit: dict[str, Any] = {
         "block": _count(o for o, _ in blocking),
         "repel": _count(o for o, _ in blocking if ROLE_POLICY[o.role].emits),
         "passage": _count(o for o, _ in passages),

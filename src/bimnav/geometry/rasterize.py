@@ -82,12 +82,12 @@ def rasterize_window(geometry, origin: tuple[float, float], shape: tuple[int, in
     """
     if geometry is None or shapely.is_empty(geometry):
         return None
-    buffers = _buffers(geometry, resolution) if all_touched else (None, None)
+    inner, outer = _buffers(geometry, resolution) if all_touched else (None, None)
     window = _window(geometry, origin, shape, resolution, 0.5 * resolution if all_touched else 0.0)
     if window is None:
         return None
     rs, cs = window
-    return rs, cs, _hit(geometry, *buffers, rs, cs, origin, shape, resolution, all_touched)
+    return rs, cs, _hit(geometry, inner, outer, rs, cs, origin, shape, resolution, all_touched)
 
 
 def _buffers(geometry, resolution: float):

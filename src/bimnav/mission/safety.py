@@ -296,9 +296,11 @@ def keep_out_constraint(grid: Grid, traversable: np.ndarray, margins: Mapping[in
     entry_path = np.array([goal], np.int64)
     s, g = start, goal
     if ms and not k[start]:
+        assert k_s is not None and a_s is not None and a_g is not None  # set whenever there are margins
         s = _nearest(k_s, start, k & a_s & a_g, allow_corner_cutting)
         exit_path = search.astar(k_s, start, s, allow_corner_cutting=allow_corner_cutting).path
     if ms and not k[goal]:
+        assert k_g is not None and a_g is not None  # set whenever there are margins
         lab, _ = ndimage.label(k, structure=ck.structure)
         g = _nearest(k_g, goal, (lab == lab[s]) & a_g, allow_corner_cutting)
         entry_path = search.astar(k_g, g, goal, allow_corner_cutting=allow_corner_cutting).path

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 
@@ -17,6 +17,18 @@ ORTHOGONAL_UNITS = 29
 # the kernel keeps one bucket per unit of the dearest step
 MAX_DENSITY = 1000.0
 _FLOATS = (np.dtype(np.float32), np.dtype(np.float64))
+
+
+@overload
+def geodesic_distance(walkable: Any, source: tuple[int, int], *, cost: Any = None,
+                      diagonal_cost: float = ..., allow_corner_cutting: bool = False,
+                      return_length: Literal[False] = False, dtype: Any = np.float64) -> np.ndarray: ...
+
+
+@overload
+def geodesic_distance(walkable: Any, source: tuple[int, int], *, cost: Any = None,
+                      diagonal_cost: float = ..., allow_corner_cutting: bool = False,
+                      return_length: Literal[True], dtype: Any = np.float64) -> tuple[np.ndarray, np.ndarray]: ...
 
 
 def geodesic_distance(walkable: Any, source: tuple[int, int], *, cost: Any = None,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 from bimnav.errors import InputError
 
@@ -10,7 +11,8 @@ NORMALIZE_MODES = ("none", "paper")
 PAPER_TOTAL = 0.5
 
 
-def normalize_scales(ratings: np.ndarray, mode: str | None = None, total: float = PAPER_TOTAL) -> np.ndarray:
+def normalize_scales(ratings: npt.ArrayLike, mode: str | None = None,
+                     total: float = PAPER_TOTAL) -> npt.NDArray[np.float64]:
     """Field scales for per-family ``ratings`` in [0, 1].
 
     ``mode`` None/"none" keeps each rating as its family's scale. ``"paper"`` multiplies all of
@@ -22,10 +24,10 @@ def normalize_scales(ratings: np.ndarray, mode: str | None = None, total: float 
     >>> normalize_scales(np.array([0.2, 0.1]), "paper").tolist()
     [0.2, 0.1]
     """
-    ratings = np.asarray(ratings, dtype=float)
+    values = np.asarray(ratings, dtype=np.float64)
     if mode is None or mode == "none":
-        return ratings.copy()
+        return values.copy()
     if mode != "paper":
         raise InputError(f"Unknown normalisation {mode!r}.", hint="use 'none' or 'paper'")
-    s = float(ratings.sum())
-    return ratings * (total / s) if s > total else ratings.copy()
+    s = float(values.sum())
+    return values * (total / s) if s > total else values.copy()
