@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -40,7 +41,7 @@ def average_distance_to_obstacle(path: np.ndarray, clearance: np.ndarray) -> flo
     return float(clearance[path[:, 0], path[:, 1]].mean())
 
 
-def closest_approaches(grid: Grid, path: np.ndarray, object_ids: list[int], dangers: dict[int, float],
+def closest_approaches(grid: Grid, path: np.ndarray, object_ids: list[int], dangers: Mapping[int, float],
                        within_m: float = 10.0) -> list[dict[str, Any]]:
     """For each object, the closest the path comes to it (metres between cell centres).
 
@@ -131,7 +132,7 @@ def path_exposure_m(path: np.ndarray, field: np.ndarray, resolution: float) -> f
     return path_exposure(path, field) * resolution
 
 
-def hazard_clearance(grid: Grid, path: np.ndarray, coefficients: dict[int, float],
+def hazard_clearance(grid: Grid, path: np.ndarray, coefficients: Mapping[int, float],
                      threshold: float = HAZARD_DANGER) -> float | None:
     """Smallest distance (m, cell centres) from the path to any object with danger >= ``threshold``; None if none.
 

@@ -124,7 +124,7 @@ class Plan:
     metrics: dict[str, Any]
     closest: list[dict[str, Any]]
     fields: PotentialFields | None
-    coefficients: dict[int, float]
+    coefficients: Mapping[int, float]
     search: SearchResult
     robot_radius: float
     resolution: float
@@ -307,7 +307,7 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
                           "raise --max-expansions / --time-budget, or check doors and the robot radius")
     path = constraint.join(result.path)
     waypoints = grid.cell_to_world(path)
-    metrics = path_metrics(grid, path, clearance)
+    metrics: dict[str, Any] = path_metrics(grid, path, clearance)
     metrics.update({"exposure": path_exposure_m(path, exposure, grid.resolution),
                     "hazard_clearance_m": hazard_clearance(grid, path, assessed)})
     if budget is not None:

@@ -201,7 +201,7 @@ def build_route_report(route: RouteResult) -> dict[str, Any]:
 
 def route_path_document(route: RouteResult) -> dict[str, Any]:
     """``path.json`` of a route: per-storey waypoints ``[x, y, z]`` with the storey's elevation as z."""
-    legs = []
+    legs: list[dict[str, Any]] = []
     for leg in route.legs:
         wp = np.round(leg.chosen.waypoints, 4)
         legs.append({"storey": leg.storey, "elevation_m": leg.elevation_m, "resolution_m": leg.floor.grid.resolution,

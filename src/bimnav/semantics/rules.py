@@ -221,10 +221,12 @@ def ifc_ancestors(ifc_class: str) -> tuple[str, ...]:
             decl = wrapper.schema_by_name(schema_name).declaration_by_name(ifc_class)
         except Exception:  # unknown in this schema
             continue
-        chain = []
-        while decl is not None:
-            chain.append(decl.name())
-            decl = decl.supertype()
+        chain: list[str] = [decl.name()]
+        # only entities have supertypes (a type such as IfcLabel is its own chain)
+        ancestor = decl.supertype() if isinstance(decl, wrapper.entity) else None
+        while ancestor is not None:
+            chain.append(ancestor.name())
+            ancestor = ancestor.supertype()
         return tuple(chain)
     return (ifc_class,)
 

@@ -39,6 +39,7 @@ from ..errors import (
 )
 from ..export import nav2
 from ..mission import MissionConfig, planner_spec
+from ..mission.config import OutputConfig
 from ..report.explain import explain
 from . import schemas
 from .auth import AuthError, check
@@ -169,7 +170,7 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
     tokens
         Bearer tokens; ``None`` turns authentication off (the CLI allows it only on loopback).
     """
-    config = config or MissionConfig(outputs={"figures": False})
+    config = config or MissionConfig(outputs=OutputConfig(figures=False))
     store = ModelStore(settings, config)
     limiter = anyio.CapacityLimiter(settings.plan_threads)
     change_limiter = anyio.CapacityLimiter(2)  # changes are short: never queued behind the plans
@@ -221,7 +222,8 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
         log.exception("internal error", exc_info=exc)
         return error_response(500, "internal error (see the server log)", type(exc).__name__)
 
-    errors = {c: {"model": schemas.ErrorBody} for c in (400, 401, 403, 404, 409, 413, 422, 503)}
+    errors: dict[int | str, dict[str, Any]] = {c: {"model": schemas.ErrorBody}
+                                               for c in (400, 401, 403, 404, 409, 413, 422, 503)}
 
     @app.get("/v1/health", response_model=schemas.Health, tags=["service"])
     async def health() -> schemas.Health:
