@@ -38,7 +38,7 @@ import threading
 from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, overload
 
 import numpy as np
 import shapely
@@ -188,6 +188,14 @@ Win = tuple[int, int, int, int]  # r0, r1, c0, c1
 
 def _grow(w: Win, pad: int, shape: tuple[int, int]) -> Win:
     return max(0, w[0] - pad), min(shape[0], w[1] + pad), max(0, w[2] - pad), min(shape[1], w[3] + pad)
+
+
+@overload
+def _union(a: Win | None, b: Win) -> Win: ...
+
+
+@overload
+def _union(a: Win | None, b: Win | None) -> Win | None: ...
 
 
 def _union(a: Win | None, b: Win | None) -> Win | None:
@@ -783,7 +791,7 @@ class _Work:
         grid = cur.grid
         walkable, labels, floor = grid.walkable, grid.labels, cur.floor
         clearance, traversable = cur.clearance, cur.traversable
-        regions: dict[int, Win] = {}
+        regions: dict[int, Win | None] = {}
         if self.cells is not None:
             walkable, labels = walkable.copy(), labels.copy()
             w = self.cells
