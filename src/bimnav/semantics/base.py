@@ -79,9 +79,13 @@ class Assessor(Protocol):
     """
 
     name: str
-    source: str
-    model: str | None
     cacheable: bool
+
+    @property
+    def source(self) -> str: ...
+
+    @property
+    def model(self) -> str | None: ...
 
     def rate(self, families: Sequence[Family], context: str | None) -> dict[str, Rating]: ...
 

@@ -155,7 +155,9 @@ def context_from_metadata(props: Any = None, models: Any = None) -> int | None:
         for m in data:
             if not isinstance(m, dict):
                 continue
-            meta = m.get("meta") if isinstance(m.get("meta"), dict) else {}
+            meta = m.get("meta")
+            if not isinstance(meta, dict):
+                meta = {}
             for d, k in ((m, "n_ctx"), (meta, "n_ctx"), (m, "max_model_len"), (m, "context_length"),
                          (m, "context_window"), (m, "max_context_length"), (meta, "n_ctx_train")):
                 n = number(d.get(k))
@@ -187,6 +189,20 @@ class ChunkedRater:
     seed: int
     temperature: float
     problems: dict[str, str]
+
+    @property
+    def where(self) -> str:
+        """The server or model named in log messages."""
+        raise NotImplementedError
+
+    def complete(self, messages: list[dict[str, str]], n_families: int | Sequence[str], *,
+                 temperature: float = 0.0, seed: int | None = None) -> str:
+        """The answer text for one chunk; raises :class:`ContextExceeded` when the prompt does not fit."""
+        raise NotImplementedError
+
+    def plan_chunks(self, families: Sequence[Family], context: str | None) -> list[list[Family]]:
+        """``families`` split into chunks that fit the model's context."""
+        raise NotImplementedError
 
     def _rate_chunk(self, chunk: Sequence[Family], context: str | None, retry: bool, sample: int | None,
                     ratings: dict[str, Rating], problems: dict[str, str]) -> None:
