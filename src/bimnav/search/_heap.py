@@ -46,14 +46,14 @@ def _float32_bits(typingctx, x):  # pragma: no cover - compiled
 @njit(cache=True, inline="always")
 def order_key(x):  # pragma: no cover - compiled
     """An int64 that sorts like the float64 ``x`` (negative values included)."""
-    bits = _float64_bits(x)
+    bits: np.int64 = _float64_bits(x)  # type: ignore[call-arg]  # numba intrinsic: the typing context is implicit
     return bits ^ ((bits >> 63) & _MAGNITUDE)
 
 
 @njit(cache=True, inline="always")
 def tie_item(g, cell):  # pragma: no cover - compiled
     """The item word for ``cell`` reached with cost ``g >= 0``: larger g sorts first."""
-    return (np.int64(0x7FFFFFFF - _float32_bits(np.float32(g))) << 32) | cell
+    return (np.int64(0x7FFFFFFF - _float32_bits(np.float32(g))) << 32) | cell  # type: ignore[call-arg]  # numba intrinsic
 
 
 @njit(cache=True, inline="always")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Any
+from typing import Any, NotRequired, TypedDict
 
 import numpy as np
 
@@ -28,6 +28,16 @@ from .result import SearchResult, path_length
 
 _NO_MULTIPLIER = np.ones(1, dtype=np.float64)
 _NO_TABLE = np.zeros(1, dtype=np.float64)
+
+
+class _RunState(TypedDict):
+    """What one A* run keeps between kernel calls (the kernel returns when it needs more room)."""
+
+    heaps: np.ndarray
+    size: int
+    stack: np.ndarray
+    depth: int
+    expansions: NotRequired[int]
 
 
 def astar(
@@ -167,7 +177,7 @@ def run_astar(
     g[start_i] = 0.0
     mult = _NO_MULTIPLIER if multiplier is None else multiplier
     capacity = initial_capacity(free.size)
-    state = {"heaps": new_heaps(1, capacity), "size": 0, "stack": np.empty(capacity, np.int64), "depth": 1}
+    state: _RunState = {"heaps": new_heaps(1, capacity), "size": 0, "stack": np.empty(capacity, np.int64), "depth": 1}
     state["stack"][0] = start_i  # the start is expanded first, like any equal-f state
 
     def step(stop_at: int) -> tuple[int, int]:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -32,6 +32,16 @@ from .result import SearchResult, path_length
 
 VARIANTS = ("shared", "independent")
 _FAST_DTYPES = (np.dtype(np.float32), np.dtype(np.float64))
+
+
+class _RunState(TypedDict, total=False):
+    """What one MHA* run keeps between kernel calls (``winner``: the IMHA* search that found the goal)."""
+
+    heaps: np.ndarray
+    sizes: np.ndarray
+    turn: int
+    expansions: int
+    winner: int
 
 
 def mhastar(
@@ -213,7 +223,8 @@ def _shared(free, width, start, goal, diag, kind, h0, hs, w1, w2, cutting, h_sta
     closed_inad = np.zeros(n, dtype=bool)
     hs, turn_queue = _distinct_guides(hs)
     queues = hs.shape[1] + 1
-    state = {"heaps": new_heaps(queues, initial_capacity(n)), "sizes": np.zeros(queues, np.int64), "turn": 1, "expansions": 0}
+    state: _RunState = {"heaps": new_heaps(queues, initial_capacity(n)), "sizes": np.zeros(queues, np.int64), "turn": 1,
+                        "expansions": 0}
     g[start] = 0.0
     in_anchor[start] = True
     state["sizes"][0] = push_value(state["heaps"], 0, 0, w1 * h_start, 0.0, start)
@@ -261,8 +272,8 @@ def _independent(free, width, start, goal, diag, kind, h0, hs, w1, w2, cutting, 
     g = np.full((queues, n), np.inf)
     parent = np.full((queues, n), -1, dtype=np.int32)
     closed = np.zeros((queues, n), dtype=bool)
-    state = {"heaps": new_heaps(queues, initial_capacity(n)), "sizes": np.zeros(queues, np.int64), "turn": 1,
-             "expansions": 0, "winner": 0}  # fmt: skip
+    state: _RunState = {"heaps": new_heaps(queues, initial_capacity(n)), "sizes": np.zeros(queues, np.int64),
+                        "turn": 1, "expansions": 0, "winner": 0}  # fmt: skip
     g[:, start] = 0.0
     state["sizes"][0] = push_value(state["heaps"], 0, 0, w1 * h_start, 0.0, start)
     for q in range(1, queues):
