@@ -34,7 +34,7 @@ import time
 import warnings
 from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import shapely
@@ -53,10 +53,14 @@ from .ifc_roles import (
     storey_of,
 )
 
+if TYPE_CHECKING:
+    from tqdm import tqdm
+
 #: Schemas read (IfcOpenShell also opens IFC4X3_ADD2; its element classes map the same way).
 SUPPORTED_SCHEMAS = ("IFC2X3", "IFC4", "IFC4X3")
 #: Geometry settings; part of the cache key.
-GEOMETRY_SETTINGS = {"use-world-coords": True, "weld-vertices": True}
+GEOMETRY_SETTINGS: dict[Literal["use-world-coords", "weld-vertices"], bool] = {"use-world-coords": True,
+                                                                              "weld-vertices": True}
 #: Version of what is tessellated (2: unfilled openings too); part of the cache key.
 SELECTION_VERSION = 2
 #: Refuse a model when more than this fraction of its elements with a body gave no geometry ...
@@ -115,8 +119,9 @@ def load_ifc(path: str | Path, *, progress: ProgressArg = None, cache: bool = Tr
     openings = _door_openings(products)
     free_openings = _free_openings(model, products) if include is None else {}
     t0 = time.perf_counter()
-    settings_key = {**GEOMETRY_SETTINGS, "include": sorted(include or []), "exclude": sorted(exclude or []),
-                    "selection": SELECTION_VERSION}
+    settings_key: dict[str, Any] = dict(GEOMETRY_SETTINGS.items())
+    settings_key.update({"include": sorted(include or []), "exclude": sorted(exclude or []),
+                         "selection": SELECTION_VERSION})
     extra = list({o.id(): o for o in [*openings.values(), *free_openings]}.values())
     meshes, cached = _meshes(path, model, products + extra, settings_key, cache, report)
     unit = _unit_scale(model)
@@ -324,10 +329,10 @@ def _door_openings(products: list) -> dict[int, Any]:
     return out
 
 
-def _free_openings(model, products: list) -> dict[Any, str]:
+def _free_openings(model, products: list) -> dict[Any, Literal["opening", "void"]]:
     """IfcOpeningElements without a filling that become objects: opening -> "opening" | "void"."""
     hosts = {e.id() for e in products}
-    out: dict[Any, str] = {}
+    out: dict[Any, Literal["opening", "void"]] = {}
     for o in _instances_of(model, "IfcOpeningElement"):
         role = opening_role(o)
         voided = [rel.RelatingBuildingElement.id() for rel in getattr(o, "VoidsElements", None) or ()]
@@ -419,7 +424,7 @@ def _scene_object(index: int, element, mesh: Mesh, storey_names: dict[int, str],
     return obj
 
 
-def _opening_object(index: int, opening, role: str, mesh: Mesh, storey_names: dict[int, str],
+def _opening_object(index: int, opening, role: Literal["opening", "void"], mesh: Mesh, storey_names: dict[int, str],
                     meshes: dict[int, Mesh]) -> SceneObject:
     """An unfilled opening as an object: its plan where it cuts its host, its heights."""
     from ..geometry.section import plan_footprint
@@ -529,10 +534,10 @@ def _placement_z(storey, unit: float) -> float | None:
 
 
 def _geometric_floor(objects: list[SceneObject], storey_name: str) -> float | None:
-    spaces = [o.mesh.z_range[0] for o in objects if o.storey == storey_name and o.role == "space"]
+    spaces = [o.mesh.z_range[0] for o in objects if o.storey == storey_name and o.role == "space" and o.mesh is not None]
     if spaces:
         return min(spaces)
-    slabs = [o.mesh.z_range[1] for o in objects if o.storey == storey_name and o.role == "slab"]
+    slabs = [o.mesh.z_range[1] for o in objects if o.storey == storey_name and o.role == "slab" and o.mesh is not None]
     return min(slabs) if slabs else None
 
 
@@ -580,7 +585,7 @@ class _TqdmReporter:
     """Turns ``"tessellating NAME: P%"`` messages into a tqdm bar on stderr; other messages are printed."""
 
     def __init__(self) -> None:
-        self.bar = None
+        self.bar: tqdm | None = None
 
     def __call__(self, message: str) -> None:
         from tqdm import tqdm

@@ -103,14 +103,14 @@ def save_meshes(key: str, meshes: dict[int, Mesh]) -> Path | None:
     folder = cache_dir()
     ids = np.array(sorted(meshes), dtype=np.int64)
     parts = [meshes[int(i)] for i in ids]
-    arrays = {
-        "ids": ids,
-        "n_verts": np.array([len(m.vertices) for m in parts], dtype=np.int64),
-        "n_faces": np.array([len(m.faces) for m in parts], dtype=np.int64),
-        "verts": np.concatenate([m.vertices for m in parts]) if parts else np.zeros((0, 3)),
-        "faces": (np.concatenate([m.faces for m in parts]) if parts else np.zeros((0, 3))).astype(np.int32),
-    }
     target = folder / f"{key}.npz"
     buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
+    np.savez(
+        buffer,
+        ids=ids,
+        n_verts=np.array([len(m.vertices) for m in parts], dtype=np.int64),
+        n_faces=np.array([len(m.faces) for m in parts], dtype=np.int64),
+        verts=np.concatenate([m.vertices for m in parts]) if parts else np.zeros((0, 3)),
+        faces=(np.concatenate([m.faces for m in parts]) if parts else np.zeros((0, 3))).astype(np.int32),
+    )
     return target if write_entry(target, buffer.getvalue(), FORMAT_VERSION) else None

@@ -31,9 +31,12 @@ first that says something; numbers alone never do.
 from __future__ import annotations
 
 import re
+from typing import Literal
 
 import ifcopenshell
 import ifcopenshell.util.element as ifc_element
+
+from ..scene import Role
 
 #: Classes that never become scene objects unless asked for with ``include_classes``.
 DEFAULT_EXCLUDED: tuple[str, ...] = (
@@ -72,7 +75,7 @@ def _aggregates(element: ifcopenshell.entity_instance):
         whole = ifc_element.get_aggregate(whole)
 
 
-def role_of(element: ifcopenshell.entity_instance) -> tuple[str, tuple[str, ...]]:
+def role_of(element: ifcopenshell.entity_instance) -> tuple[Role, tuple[str, ...]]:
     """The floor-plan role and tags of an IFC element (openings: see :func:`opening_role`).
 
     Returns
@@ -103,7 +106,7 @@ def role_of(element: ifcopenshell.entity_instance) -> tuple[str, tuple[str, ...]
     return "obstacle", ()
 
 
-def opening_role(opening: ifcopenshell.entity_instance) -> str | None:
+def opening_role(opening: ifcopenshell.entity_instance) -> Literal["opening", "void"] | None:
     """``"opening"`` for an unfilled opening through a wall-like element, ``"void"`` for an
     opening in a floor slab, None for the rest (filled openings: their door or window decides;
     openings in furniture, roofs, recesses)."""
@@ -237,7 +240,7 @@ def classification_of(element: ifcopenshell.entity_instance) -> tuple[str, ...]:
 def storey_of(element: ifcopenshell.entity_instance) -> ifcopenshell.entity_instance | None:
     """The IfcBuildingStorey an element belongs to, walking up containment, aggregation,
     nesting, filling and voiding (furniture in a space, a flight in a stair, a door in an opening)."""
-    node = element
+    node: ifcopenshell.entity_instance | None = element
     for _ in range(20):
         if node is None:
             return None

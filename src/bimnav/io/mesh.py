@@ -32,12 +32,12 @@ import numpy as np
 import shapely
 
 from ..errors import InputError, UnsupportedFormatError
-from ..scene import Mesh, Scene, SceneObject
+from ..scene import Mesh, Role, Scene, SceneObject
 from .ifc_roles import split_revit_name, strip_ids
 
 UpAxis = Literal["auto", "y", "z"]
 
-ROLE_WORDS: tuple[tuple[str, tuple[str, ...]], ...] = (
+ROLE_WORDS: tuple[tuple[Role, tuple[str, ...]], ...] = (
     ("stair", ("stair", "step", "ramp", "escalator")),
     ("door", ("door",)),
     ("window", ("window",)),
@@ -101,7 +101,7 @@ def load_mesh(path: str | Path, *, up: UpAxis = "auto", scale: float = 1.0, prog
         ))
     floor_source = "named floors"
     if not any(o.role in ("slab", "space") for o in objects):
-        footprint, z, floor_source = derived_floor([o.mesh for o in objects if o.role != "ignore"])
+        footprint, z, floor_source = derived_floor([o.mesh for o in objects if o.role != "ignore" and o.mesh is not None])
         objects.append(SceneObject(id=len(objects), family="floor (derived)", role="slab", name="floor (derived)",
                                    description=floor_source, footprint=footprint, z_range=(z, z)))
     return Scene(objects=objects, storeys=[], source=str(path), format="mesh", schema=suffix.lstrip("."),
@@ -121,12 +121,13 @@ def _read_parts(path: Path) -> list[tuple[str, np.ndarray, np.ndarray]]:
         reason = str(exc).split("\n")[0][:120] or type(exc).__name__
         raise InputError(f"{path.name} is not a readable mesh file ({reason})",
                          "export it again as glTF 2.0 (.glb)") from None
+    assert isinstance(loaded, trimesh.Scene)  # force="scene" always gives a Scene
     parts = []
     for node in loaded.graph.nodes_geometry:
         transform, geometry_name = loaded.graph[node]
         geometry = loaded.geometry.get(geometry_name)
         faces = getattr(geometry, "faces", None)
-        if faces is None or len(faces) == 0:
+        if geometry is None or faces is None or len(faces) == 0:
             continue  # points, lines
         vertices = np.asarray(geometry.vertices, dtype=np.float64)
         vertices = vertices @ np.asarray(transform[:3, :3]).T + np.asarray(transform[:3, 3])
@@ -137,7 +138,7 @@ def _read_parts(path: Path) -> list[tuple[str, np.ndarray, np.ndarray]]:
     return parts
 
 
-def role_from_name(name: str) -> str:
+def role_from_name(name: str) -> Role:
     """The floor-plan role a mesh's name suggests (see the module notes).
 
     Examples
@@ -174,8 +175,7 @@ def detect_up_axis(vertex_sets: list[np.ndarray]) -> str:
         lo = min(float(v[:, k].min()) for v in vertex_sets)
         hi = max(float(v[:, k].max()) for v in vertex_sets)
         others = [i for i in range(3) if i != k]
-        low_points = [v[v[:, k] <= lo + 0.05 * max(hi - lo, 1e-9)][:, others] for v in vertex_sets]
-        low_points = np.concatenate(low_points)
+        low_points = np.concatenate([v[v[:, k] <= lo + 0.05 * max(hi - lo, 1e-9)][:, others] for v in vertex_sets])
         # the plan hull of the model's low slice along this axis: a floor is wide, a wall face is not
         scores[axis] = shapely.convex_hull(shapely.multipoints(low_points)).area if len(low_points) >= 3 else 0.0
     return "y" if scores["y"] > scores["z"] else "z"

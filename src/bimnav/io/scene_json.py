@@ -96,7 +96,9 @@ class _Placed(_Strict):
         fields = {k: v for k, v in self.model_dump().items()
                   if k in ("shape", "points", "holes", "center", "size", "angle_deg", "radius") and v is not None}
         try:
-            spec = {"polygon": PolygonShape, "rectangle": RectangleShape, "circle": CircleShape}[self.shape]
+            shapes: dict[str, type[PolygonShape | RectangleShape | CircleShape]] = {
+                "polygon": PolygonShape, "rectangle": RectangleShape, "circle": CircleShape}
+            spec = shapes[self.shape]
             geom = spec.model_validate(fields).geometry()
         except ValidationError as exc:
             raise ValueError(_first_error(exc)) from None
