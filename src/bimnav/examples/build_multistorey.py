@@ -114,7 +114,9 @@ class _Builder:
     def finish(self, filename: str) -> ifcopenshell.file:
         schema = ifcopenshell.ifcopenshell_wrapper.schema_by_name(self.f.schema)
         for entity in self.f:  # SETs filled from Python sets: sort by step id (reproducible files)
-            attributes = schema.declaration_by_name(entity.is_a()).all_attributes()
+            decl = schema.declaration_by_name(entity.is_a())
+            assert isinstance(decl, ifcopenshell.ifcopenshell_wrapper.entity)  # an instance's class is an entity
+            attributes = decl.all_attributes()
             for i, attribute in enumerate(attributes):
                 kind = getattr(attribute.type_of_attribute(), "type_of_aggregation_string", lambda: "")()
                 members = entity[i]

@@ -457,7 +457,7 @@ class SuiteBuilder:
             door.Description = f"Single flush door {spec.connects[0]} -> {spec.connects[1]}"
             door.Tag = spec.key
             self._place(door, matrix)
-            rep = ifcopenshell.api.geometry.add_door_representation(
+            door_rep = ifcopenshell.api.geometry.add_door_representation(
                 self.f,
                 context=self.body,
                 overall_width=DOOR_WIDTH,
@@ -465,9 +465,11 @@ class SuiteBuilder:
                 operation_type="SINGLE_SWING_LEFT",
                 lining_properties={"LiningDepth": thickness, "LiningThickness": 0.04},
             )
-            ifcopenshell.api.geometry.assign_representation(self.f, product=door, representation=rep)
+            if door_rep is None:
+                raise RuntimeError(f"IfcOpenShell made no representation for door {spec.key!r}")
+            ifcopenshell.api.geometry.assign_representation(self.f, product=door, representation=door_rep)
             ifcopenshell.api.style.assign_representation_styles(
-                self.f, shape_representation=rep, styles=[self.styles["door"]]
+                self.f, shape_representation=door_rep, styles=[self.styles["door"]]
             )
             self._named(
                 ifcopenshell.api.feature.add_filling(self.f, opening=opening, element=door), f"fills:{spec.key}"
@@ -593,7 +595,9 @@ class SuiteBuilder:
         for entity in self.f:
             ifc_class = entity.is_a()
             if ifc_class not in set_attributes:
-                attributes = schema.declaration_by_name(ifc_class).all_attributes()
+                decl = schema.declaration_by_name(ifc_class)
+                assert isinstance(decl, ifcopenshell.ifcopenshell_wrapper.entity)  # an instance's class is an entity
+                attributes = decl.all_attributes()
                 set_attributes[ifc_class] = [
                     i
                     for i, attribute in enumerate(attributes)
