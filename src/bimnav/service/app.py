@@ -39,6 +39,7 @@ from ..errors import (
 )
 from ..export import nav2
 from ..mission import MissionConfig, planner_spec
+from ..mission.config import OutputConfig
 from ..report.explain import explain
 from . import schemas
 from .auth import AuthError, check
@@ -169,7 +170,7 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
     tokens
         Bearer tokens; ``None`` turns authentication off (the CLI allows it only on loopback).
     """
-    config = config or MissionConfig(outputs={"figures": False})
+    config = config or MissionConfig(outputs=OutputConfig(figures=False))
     store = ModelStore(settings, config)
     limiter = anyio.CapacityLimiter(settings.plan_threads)
     change_limiter = anyio.CapacityLimiter(2)  # changes are short: never queued behind the plans
@@ -221,7 +222,8 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
         log.exception("internal error", exc_info=exc)
         return error_response(500, "internal error (see the server log)", type(exc).__name__)
 
-    errors = {c: {"model": schemas.ErrorBody} for c in (400, 401, 403, 404, 409, 413, 422, 503)}
+    errors: dict[int | str, dict[str, Any]] = {c: {"model": schemas.ErrorBody}
+                                               for c in (400, 401, 403, 404, 409, 413, 422, 503)}
 
     @app.get("/v1/health", response_model=schemas.Health, tags=["service"])
     async def health() -> schemas.Health:
@@ -273,7 +275,7 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
                 cfg = store.mission_config(e, req.storey, **sections)
                 live = store.live(e, cfg)
                 keys = [config.baseline] if req.baseline and config.baseline and config.baseline != planner else []
-                plans = live.plan_all(tuple(req.start), tuple(req.goal), [*keys, planner], cfg)
+                plans = live.plan_all(req.start, req.goal, [*keys, planner], cfg)
                 return _plan_answer(req, cfg, live, plans, planner)
             finally:
                 store.end_plan(e)
@@ -338,7 +340,7 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
         app.get(f"/v1/models/{{name}}/{kind}", dependencies=[reader], responses=errors, tags=["models"],
                 response_class=Response,
                 summary=f"the storey's {'map' if kind == 'map' else 'danger mask'} for Nav2 (YAML, PGM or PNG)")(
-            floor_file(kind))  # type: ignore[arg-type]
+            floor_file(kind))
 
     return BodyLimit(app, settings.max_body_bytes)  # type: ignore[return-value]
 
