@@ -35,7 +35,6 @@ from ..grid import NO_OBJECT, Grid
 from ..scene import Scene, SceneObject
 
 
-
 class MapYaml(BaseModel):
     model_config = ConfigDict(extra="allow")
 
