@@ -29,8 +29,8 @@ from bimnav.errors import (
     UnsupportedFormatError,
 )
 
-SHARED_IFC = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "ifc"
-THREE_ROOMS = SHARED_IFC / "3rooms_Heater_AirTerminal_Table_with_SB.ifc"
+# a real IFC that ships with the package, so the corpus runs without ../shared
+REAL_IFC = Path(bimnav.__file__).parent / "examples" / "suite_scenario1.ifc"
 START, GOAL = (0.5, 1.0), (5.5, 1.0)
 
 
@@ -55,15 +55,34 @@ def ifc_text(schema: str, data: str = "") -> str:
     return ifc_header(schema) + data + "ENDSEC;\nEND-ISO-10303-21;\n"
 
 
+# cut in half, this model's later entities point at missing ones: a reliably unreadable file
+THREE_ROOMS = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "ifc" / \
+    "3rooms_Heater_AirTerminal_Table_with_SB.ifc"
+
+
+def three_rooms() -> Path:
+    """The shared 3rooms model (skips outside CI when ../shared is absent, fails in CI)."""
+    if not THREE_ROOMS.is_file():
+        import os
+
+        import pytest
+
+        message = f"shared IFC model missing (expected in ../shared beside the repo): {THREE_ROOMS}"
+        if os.environ.get("CI"):
+            pytest.fail(message)
+        pytest.skip(message)
+    return THREE_ROOMS
+
+
 def truncated_ifc(tmp: Path) -> Path:
-    data = THREE_ROOMS.read_bytes()
+    data = three_rooms().read_bytes()
     p = tmp / "truncated.ifc"
     p.write_bytes(data[: len(data) // 2])
     return p
 
 
 def truncated_ifc_with_end(tmp: Path) -> Path:
-    data = THREE_ROOMS.read_bytes()
+    data = three_rooms().read_bytes()
     p = tmp / "cut.ifc"
     p.write_bytes(data[: len(data) // 2] + b"\nENDSEC;\nEND-ISO-10303-21;\n")
     return p
@@ -74,7 +93,7 @@ def built(builder: Callable[[Path], Path], name: str) -> Callable[[Path], Path]:
 
 
 def real_ifc(tmp: Path) -> Path:
-    return THREE_ROOMS
+    return REAL_IFC
 
 
 SCENE: dict[str, Any] = {

@@ -107,7 +107,9 @@ def test_one_cell_apart_is_a_valid_plan_with_finite_ratios():
 def test_families_do_not_depend_on_the_hash_seed(tmp_path):
     model = SHARED / "duplex.ifc"
     if not model.is_file():
-        pytest.skip("shared IFC models absent")
+        if os.environ.get("CI"):
+            pytest.fail(f"shared IFC model missing: {model}")
+        pytest.skip(f"shared IFC model missing (expected in ../shared beside the repo): {model}")
     outputs = []
     for seed in ("0", "1"):
         env = {**os.environ, "PYTHONHASHSEED": seed, "BIMNAV_CACHE_DIR": str(tmp_path / f"c{seed}"),
