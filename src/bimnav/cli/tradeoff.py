@@ -7,7 +7,7 @@ import csv
 import io
 from pathlib import Path
 
-from .._files import ensure_dir, write_json, write_text
+from .._files import staged_output, write_json, write_text
 from ..mission import plan_floor
 from ..mission.tradeoff import POINT_KEYS, tradeoff_front
 from ..report.figures import save, tradeoff_figure
@@ -61,30 +61,30 @@ def run(args: argparse.Namespace) -> int:
         marked.append({"max_detour": f, "detour": round(b.metrics["detour"], 6),
                        "length_m": round(b.metrics["path_length_m"], 6), "exposure": round(b.metrics["exposure"], 6),
                        "weight": b.budget["weight"] if b.budget else None})
-    out = ensure_dir(args.out)
-    doc = {"model": str(args.model), "storey": floor.grid.storey, "start": list(args.start), "goal": list(args.goal),
-           "points": [p.as_dict() for p in front],
-           "default_plan": {"planner": chosen.planner, "length_m": round(chosen.metrics["path_length_m"], 6),
-                            "exposure": round(chosen.metrics["exposure"], 6),
-                            "detour": round(chosen.metrics["detour"], 6)},
-           "budgets": marked}
-    write_json(Path(out) / "tradeoff.json", doc)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(POINT_KEYS)
-    for p in front:
-        d = p.as_dict()
-        w.writerow(["" if d[k] is None else d[k] for k in POINT_KEYS])
-    write_text(Path(out) / "tradeoff.csv", buf.getvalue())
-    save(tradeoff_figure(floor.grid, front, _assessed(floor, config), marks,
-                         title=f"{Path(args.model).name} — ({args.start[0]:g}, {args.start[1]:g}) to "
-                               f"({args.goal[0]:g}, {args.goal[1]:g})"), Path(out) / "tradeoff.png")
+    with staged_output(args.out, last=("tradeoff.json",)) as stage:
+        doc = {"model": str(args.model), "storey": floor.grid.storey, "start": list(args.start), "goal": list(args.goal),
+               "points": [p.as_dict() for p in front],
+               "default_plan": {"planner": chosen.planner, "length_m": round(chosen.metrics["path_length_m"], 6),
+                                "exposure": round(chosen.metrics["exposure"], 6),
+                                "detour": round(chosen.metrics["detour"], 6)},
+               "budgets": marked}
+        write_json(stage / "tradeoff.json", doc)
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(POINT_KEYS)
+        for p in front:
+            d = p.as_dict()
+            w.writerow(["" if d[k] is None else d[k] for k in POINT_KEYS])
+        write_text(stage / "tradeoff.csv", buf.getvalue())
+        save(tradeoff_figure(floor.grid, front, _assessed(floor, config), marks,
+                             title=f"{Path(args.model).name} — ({args.start[0]:g}, {args.start[1]:g}) to "
+                                   f"({args.goal[0]:g}, {args.goal[1]:g})"), stage / "tradeoff.png")
     print_plan_warnings(plans)
     print(f"{'detour':>8} {'length (m)':>11} {'exposure':>9} {'ADO (m)':>8} {'hazard clear. (m)':>18} {'weight':>8}")
     for p in front:
         hz = "-" if p.hazard_clearance_m is None else f"{p.hazard_clearance_m:.2f}"
         print(f"{100 * p.detour:>7.1f}% {p.length_m:>11.2f} {p.exposure:>9.3f} {p.ado_m:>8.2f} {hz:>18} {p.weight:>8.3g}")
-    print(f"wrote {out}/tradeoff.json, tradeoff.csv, tradeoff.png")
+    print(f"wrote {args.out}/tradeoff.json, tradeoff.csv, tradeoff.png")
     return 0
 
 
