@@ -19,15 +19,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import tiny_ifc
 
 import bimnav
 from bimnav._cache import CacheWarning, pack_entry, unpack_entry
 from bimnav._jit import NumbaCacheWarning, check_numba_cache
 from bimnav.examples import example_path
-
-SHARED = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "ifc"
-THREE_ROOMS = SHARED / "3rooms_Heater_AirTerminal_Table_with_SB.ifc"
 
 
 def truncate(p: Path) -> None:
@@ -87,9 +83,9 @@ def floor_walkable(model: Path, cache: bool = True) -> tuple[np.ndarray, list]:
 
 @pytest.fixture(scope="module")
 def model(tmp_path_factory) -> Path:
-    if THREE_ROOMS.is_file():
-        return THREE_ROOMS
-    return tiny_ifc.two_rooms_apart(tmp_path_factory.mktemp("ifc") / "apart.ifc")
+    # a bundled model with furniture meshes, so both the geometry and the footprint caches fill
+    # (and the test needs no ../shared)
+    return Path(bimnav.__file__).parent / "examples" / "suite_scenario1.ifc"
 
 
 @pytest.mark.parametrize("kind", ["ifc", "footprints"])

@@ -1,6 +1,7 @@
 """The batched obstacle raster equals drawing each object on its own, cell for cell."""
 
 import numpy as np
+import pytest
 import shapely
 import shapely.affinity
 from shapely.geometry import LineString, Point, box
@@ -38,6 +39,7 @@ def _shapes(n, seed=0, span=9.0):
     return out
 
 
+@pytest.mark.slow
 def test_all_touched_is_exactly_half_a_cell():
     for res in (0.05, 0.1, 0.037):
         for g in _shapes(60, seed=int(res * 1000)):
