@@ -37,8 +37,8 @@ def test_plan_writes_report_path_and_picture(tmp_path, capsys, planner):
     assert np.hypot(*(wp[0] - [0.8, 1.25])) < 0.05 and np.hypot(*(wp[-1] - [8.75, 8.3])) < 0.05
     assert path["length_m"] == pytest.approx(report["path_length_m"], abs=1e-6)
     assert (out / "plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    if planner != "astar":  # naive A* keeps away from nothing on purpose
-        assert "keeps away from" in (out / "explanation.md").read_text()
+    # naive A* is its own baseline: it never claims to keep farther from anything
+    assert ("keeps away from" in (out / "explanation.md").read_text()) == (planner != "astar")
     assert not list(out.glob("*.part"))
     assert "ADO" in capsys.readouterr().out
 

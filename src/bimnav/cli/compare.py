@@ -6,9 +6,8 @@ import argparse
 import json
 
 from ..errors import InputError
-from ..mission import BASELINE, COMPARE_PLANNERS, PLANNERS, plan_floor
+from ..mission import BASELINE, COMPARE_PLANNERS, PLANNERS, run_mission
 from ..mission.compare import ratios, results_table
-from ..mission.run import MissionResult
 from ..report.write import write_outputs
 from .common import (
     add_mission_options,
@@ -71,8 +70,7 @@ def run(args: argparse.Namespace) -> int:
     if args.start_storey is not None:
         config = config.with_(floor={"storey": args.start_storey})
     floor = prepare(args, config, say)
-    result = MissionResult(config=config, floor=floor, start=args.start, goal=args.goal,
-                           plans=plan_floor(floor, args.start, args.goal, config, say))
+    result = run_mission(floor, config, start=args.start, goal=args.goal, progress=say)
     plans = result.plans
     if args.out:
         write_outputs(args.out, result, field_figures=True)

@@ -6,9 +6,8 @@ import argparse
 from pathlib import Path
 
 from ..examples import example_path, load_missions
-from ..mission import PAPER_PLANNERS, plan_floor
+from ..mission import PAPER_PLANNERS, run_mission
 from ..mission.compare import ratios, results_table
-from ..mission.run import MissionResult
 from ..report.write import write_outputs
 from .common import (
     add_model_options,
@@ -58,8 +57,7 @@ def run(args: argparse.Namespace) -> int:
     floor = prepare(args, config, say)
     floor.model = Path(args.model).name
     start, goal = (mission["start"][0], mission["start"][1]), (mission["goal"][0], mission["goal"][1])
-    result = MissionResult(config=config, floor=floor, start=start, goal=goal,
-                           plans=plan_floor(floor, start, goal, config, say))
+    result = run_mission(floor, config, start=start, goal=goal, progress=say)
     say(f"writing figures and reports to {out}")
     files = write_outputs(out, result, field_figures=True)
     print_plan_warnings(result.plans)

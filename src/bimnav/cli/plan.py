@@ -6,8 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..mission import PLANNERS, plan_floor
-from ..mission.run import MissionResult
+from ..mission import PLANNERS, run_mission
 from ..report.write import write_outputs
 from .common import (
     add_mission_options,
@@ -53,8 +52,7 @@ def run(args: argparse.Namespace) -> int:
     if args.start_storey is not None:
         config = config.with_(floor={"storey": args.start_storey})
     floor = prepare(args, config, say)
-    result = MissionResult(config=config, floor=floor, start=args.start, goal=args.goal,
-                           plans=plan_floor(floor, args.start, args.goal, config, say))
+    result = run_mission(floor, config, start=args.start, goal=args.goal, progress=say)
     files = write_outputs(args.out, result)
     print_plan_warnings(result.plans)
     if args.json:

@@ -261,8 +261,10 @@ def plan(grid: Grid, start_xy: tuple[float, float], goal_xy: tuple[float, float]
     if spec.search in ("cost", "budget", "nav2"):  # they read only the repulsive potential: skip the walk
         fp = fp.model_copy(update={"attraction": "euclidean"})
     if coefficients is None:
-        coefficients = object_coefficients(grid, dangers if spec.danger_weighted else None, fp.default_danger,
-                                           fp.boundary_danger)
+        # a danger-weighted planner's coefficients are the assessed ones computed above
+        coefficients = (assessed if spec.danger_weighted and dangers is not None else
+                        object_coefficients(grid, dangers if spec.danger_weighted else None, fp.default_danger,
+                                            fp.boundary_danger))
     common: dict[str, Any] = dict(allow_corner_cutting=sp.allow_corner_cutting, max_expansions=sp.max_expansions,
                                   time_budget_s=sp.time_budget_s)
     t0 = time.perf_counter()
