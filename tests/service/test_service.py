@@ -105,8 +105,9 @@ def test_malformed_and_invalid_bodies_are_422(server):
     assert "start" in error_of(c.post("/v1/plan", json={**PLAN, "start": [1.0]}), 422)
     assert "extra" in error_of(c.post("/v1/plan", json={**PLAN, "robot_radius_m": 0.3}), 422).lower()
     assert "greater than or equal" in error_of(c.post("/v1/plan", json={**PLAN, "robot_radius": -1}), 422)
-    if "safety" not in MissionConfig.model_fields:
-        assert "not supported by this build" in error_of(c.post("/v1/plan", json={**PLAN, "keep_out": 0.5}), 422)
+    # keep_out takes the CLI's rules, {danger threshold: metres}; a bare number or a bad threshold is refused
+    error_of(c.post("/v1/plan", json={**PLAN, "keep_out": 0.5}), 422)
+    assert "outside [0, 1]" in error_of(c.post("/v1/plan", json={**PLAN, "keep_out": {"1.5": 1.0}}), 400)
     r = c.post("/v1/models/rooms.json/changes", json={"changes": [{"op": "teleport", "id": "x"}]})
     error_of(r, 422)
 

@@ -54,7 +54,7 @@ STATUS: Sequence[tuple[type[BaseException], int]] = (
     (BimnavError, 400))
 """Library error -> HTTP status, first match wins."""
 
-SAFETY_SETTINGS = ("keep_out", "max_detour")
+SAFETY_SETTINGS = ("keep_out", "max_detour")  # request fields that are SafetyConfig fields of the same name
 
 
 def status_of(exc: BaseException) -> int:
@@ -139,22 +139,10 @@ def _request_sections(req: schemas.PlanRequest, settings: ServiceSettings, base:
         raise InputError(f"invalid search setting 'time_budget_s': {budget!r} is not a number") from None
     search["time_budget_s"] = budget
     sections["search"] = search
-    given = {k: getattr(req, k) for k in SAFETY_SETTINGS if getattr(req, k) is not None}
-    if given:
-        safety = MissionConfig.model_fields.get("safety")
-        names = list(getattr(safety.annotation, "model_fields", {})) if safety is not None else []
-        out = {}
-        for k, v in given.items():
-            match = next((n for n in names if n == k or n.startswith(k)), None)
-            if match is None:
-                raise _Unsupported(f"{k} is not supported by this build")
-            out[match] = v
-        sections["safety"] = out
+    safety = {k: getattr(req, k) for k in SAFETY_SETTINGS if getattr(req, k) is not None}
+    if safety:
+        sections["safety"] = safety
     return sections
-
-
-class _Unsupported(Exception):
-    pass
 
 
 def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
@@ -204,10 +192,6 @@ def create_app(settings: ServiceSettings, config: MissionConfig | None = None,
     async def _auth(_: Request, exc: AuthError) -> JSONResponse:
         headers = {"WWW-Authenticate": "Bearer"} if exc.status == 401 else None
         return error_response(exc.status, exc.message, "AuthError", headers)
-
-    @app.exception_handler(_Unsupported)
-    async def _unsupported(_: Request, exc: _Unsupported) -> JSONResponse:
-        return error_response(422, str(exc), "InputError")
 
     @app.exception_handler(RequestValidationError)
     async def _invalid(_: Request, exc: RequestValidationError) -> JSONResponse:
